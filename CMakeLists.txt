@@ -1,0 +1,86 @@
+# ASPH-TRIBO: adaptive SPH for elastic solids and dry-friction tools, as a LAMMPS package.
+cmake_minimum_required(VERSION 3.16)
+project(asphtribo VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+include(GNUInstallDirs)
+
+option(ASPHTRIBO_ENABLE_TESTS "Build the tests (and, for them, a LAMMPS with PLUGIN)" ON)
+set(LAMMPS_SOURCE_DIR "" CACHE PATH
+    "LAMMPS source tree (top or src/) whose headers to build against; empty: fetch Debian's source of the installed lammps")
+set(LAMMPS_LIBRARY "" CACHE FILEPATH "liblammps to link lmp_asph against; empty: the system's")
+set(LAMMPS_SIZES "LAMMPS_SMALLBIG" CACHE STRING "Integer sizes LAMMPS was built with (LAMMPS_SMALLBIG, LAMMPS_BIGBIG, LAMMPS_SMALLSMALL)")
+set(Python3_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH "python3 that has the lammps module (Debian's python3-lammps)")
+
+find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+include(cmake/LAMMPSSource.cmake)    # sets LAMMPS_SRC, LAMMPS_TOP, LAMMPS_VERSION_STRING
+
+# ---------------------------------------------------------------- the package
+file(GLOB ASPHTRIBO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO/*.cpp)
+list(FILTER ASPHTRIBO_SOURCES EXCLUDE REGEX "(asphtribo_plugin|lmp_asph_main)\\.cpp$")
+
+add_library(asphtribo_objs OBJECT ${ASPHTRIBO_SOURCES})
+set_target_properties(asphtribo_objs PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(asphtribo_objs PUBLIC ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO ${LAMMPS_SRC}
+                           ${MPI_CXX_INCLUDE_DIRS})
+target_compile_definitions(asphtribo_objs PUBLIC ${LAMMPS_SIZES} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX)
+target_link_libraries(asphtribo_objs PUBLIC Eigen3::Eigen)
+target_compile_options(asphtribo_objs PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+# plugin: links no liblammps (nor MPI); takes both from the host process
+add_library(asphtriboplugin MODULE src/ASPH-TRIBO/asphtribo_plugin.cpp)
+target_link_libraries(asphtriboplugin PRIVATE asphtribo_objs ${CMAKE_DL_LIBS})
+set_target_properties(asphtriboplugin PROPERTIES PREFIX "" POSITION_INDEPENDENT_CODE ON)
+
+# drop-in executable for LAMMPS libraries without PLUGIN
+if(LAMMPS_LIBRARY)
+  set(_liblammps ${LAMMPS_LIBRARY})
+else()
+  find_library(_liblammps NAMES lammps REQUIRED)
+endif()
+message(STATUS "lmp_asph links ${_liblammps}")
+add_executable(lmp_asph src/ASPH-TRIBO/lmp_asph_main.cpp)
+target_link_libraries(lmp_asph PRIVATE asphtribo_objs ${_liblammps} MPI::MPI_CXX ${CMAKE_DL_LIBS})
+
+# Python module: the package's .py files plus _config.py saying where the plugin is
+set(ASPHTRIBO_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE PATH
+    "Where (under the prefix) to install the Python module asphtribo")
+set(ASPHTRIBO_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/asphtribo" CACHE PATH
+    "Where (under the prefix) to install asphtriboplugin.so")
+file(GLOB ASPHTRIBO_PY CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/asphtribo/*.py)
+set(PYBUILD ${CMAKE_BINARY_DIR}/python/asphtribo)
+add_custom_target(asphtribo_python ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PYBUILD}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${ASPHTRIBO_PY} ${PYBUILD}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${PYBUILD}/_config.py -DPLUGIN=$<TARGET_FILE:asphtriboplugin>
+          -DLMP_ASPH=$<TARGET_FILE:lmp_asph> -DPOTENTIALS=${PROJECT_SOURCE_DIR}/potentials
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/WritePyConfig.cmake
+  DEPENDS ${ASPHTRIBO_PY} asphtriboplugin lmp_asph
+  COMMENT "Python module asphtribo in ${PYBUILD}")
+
+# ---------------------------------------------------------------- install
+install(TARGETS asphtriboplugin LIBRARY DESTINATION ${ASPHTRIBO_PLUGIN_INSTALL_DIR})
+install(TARGETS lmp_asph RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${ASPHTRIBO_PY} DESTINATION ${ASPHTRIBO_PYTHON_INSTALL_DIR}/asphtribo)
+install(CODE "execute_process(COMMAND \${CMAKE_COMMAND}
+  -DOUT=\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${ASPHTRIBO_PYTHON_INSTALL_DIR}/asphtribo/_config.py
+  -DPLUGIN=\${CMAKE_INSTALL_PREFIX}/${ASPHTRIBO_PLUGIN_INSTALL_DIR}/asphtriboplugin.so
+  -DLMP_ASPH=\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/lmp_asph
+  -DPOTENTIALS=\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/asphtribo/potentials
+  -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/WritePyConfig.cmake)")
+install(DIRECTORY potentials/ DESTINATION ${CMAKE_INSTALL_DATADIR}/asphtribo/potentials)
+install(DIRECTORY doc/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/asphtribo/examples)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# ---------------------------------------------------------------- tests
+if(ASPHTRIBO_ENABLE_TESTS)
+  enable_testing()
+  add_subdirectory(unittest)
+endif()

@@ -1,0 +1,31 @@
+# LAMMPS headers for the build: from LAMMPS_SOURCE_DIR, or fetched from Debian's
+# source package of the installed lammps (cached in the build tree).
+# Debian's liblammps-dev lacks fmt/, atom_vec.h, lammpsplugin.h, command.h, ...
+if(LAMMPS_SOURCE_DIR)
+  get_filename_component(_dir "${LAMMPS_SOURCE_DIR}" ABSOLUTE)
+  if(EXISTS "${_dir}/src/lammps.h")
+    set(LAMMPS_TOP "${_dir}")
+  elseif(EXISTS "${_dir}/lammps.h")
+    get_filename_component(LAMMPS_TOP "${_dir}/.." ABSOLUTE)
+  else()
+    message(FATAL_ERROR "LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR} has no lammps.h in it or in its src/")
+  endif()
+else()
+  set(_cache "${CMAKE_BINARY_DIR}/_lammps_source")
+  execute_process(COMMAND sh ${PROJECT_SOURCE_DIR}/cmake/fetch-lammps-source.sh "${_cache}"
+                  RESULT_VARIABLE _rc)
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "Could not fetch Debian's source of lammps (see above). "
+            "Install liblammps-dev, or set LAMMPS_SOURCE_DIR to a LAMMPS source tree.")
+  endif()
+  set(LAMMPS_TOP "${_cache}/lammps")
+endif()
+set(LAMMPS_SRC "${LAMMPS_TOP}/src")
+foreach(_h fmt/format.h atom_vec.h lammpsplugin.h command.h version.h)
+  if(NOT EXISTS "${LAMMPS_SRC}/${_h}")
+    message(FATAL_ERROR "LAMMPS source ${LAMMPS_SRC} lacks ${_h}")
+  endif()
+endforeach()
+file(STRINGS "${LAMMPS_SRC}/version.h" _v REGEX "LAMMPS_VERSION")
+string(REGEX REPLACE ".*\"(.*)\".*" "\\1" LAMMPS_VERSION_STRING "${_v}")
+message(STATUS "LAMMPS headers: ${LAMMPS_SRC} (LAMMPS ${LAMMPS_VERSION_STRING})")

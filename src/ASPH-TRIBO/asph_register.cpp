@@ -1,0 +1,134 @@
+/* ASPH-TRIBO: style table and registration; see asph_register.h. */
+
+#include "asph_register.h"
+
+#include "asph_clear_hook.h"
+#include "atom_vec_asph.h"
+#include "command_plugin_shim.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "input.h"
+#include "lammpsplugin.h"
+#include "modify.h"
+#include "utils.h"
+
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+template <class T> void *make1(void *lmp)
+{
+  return (void *) new T((LAMMPS *) lmp);
+}
+template <class T> void *make2(void *lmp, int narg, char **arg)
+{
+  return (void *) new T((LAMMPS *) lmp, narg, arg);
+}
+
+struct Style {
+  const char *kind;    // atom, pair, fix, compute, command
+  const char *name;
+  const char *info;
+  lammpsplugin_factory1 *make1;    // atom, pair, command: T(LAMMPS *)
+  lammpsplugin_factory2 *make2;    // fix, compute: T(LAMMPS *, narg, arg)
+};
+
+// Every style of the package, in the order `plugin list` shows them.
+const Style styles[] = {
+    {"atom", "asph", "ASPH solid: rho, u, G, S, x0", &make1<AtomVecASPH>, nullptr},
+};
+
+bool present(LAMMPS *lmp, const Style &s)
+{
+  const std::string name = s.name;
+  if (!strcmp(s.kind, "atom")) return lmp->atom->avec_map->count(name) > 0;
+  if (!strcmp(s.kind, "pair")) return lmp->force->pair_map->count(name) > 0;
+  if (!strcmp(s.kind, "fix")) return lmp->modify->fix_map->count(name) > 0;
+  if (!strcmp(s.kind, "compute")) return lmp->modify->compute_map->count(name) > 0;
+  return lmp->input->command_map->count(name) > 0;
+}
+
+void insert(LAMMPS *lmp, const Style &s)
+{
+  const std::string name = s.name;
+  if (!strcmp(s.kind, "atom"))
+    (*lmp->atom->avec_map)[name] = (Atom::AtomVecCreator) s.make1;
+  else if (!strcmp(s.kind, "pair"))
+    (*lmp->force->pair_map)[name] = (Force::PairCreator) s.make1;
+  else if (!strcmp(s.kind, "fix"))
+    (*lmp->modify->fix_map)[name] = (Modify::FixCreator) s.make2;
+  else if (!strcmp(s.kind, "compute"))
+    (*lmp->modify->compute_map)[name] = (Modify::ComputeCreator) s.make2;
+  else
+    (*lmp->input->command_map)[name] = (Input::CommandCreator) s.make1;
+}
+
+void reregister_after_clear(void *lmp)
+{
+  asphtribo::register_styles((LAMMPS *) lmp);
+}
+
+}    // namespace
+
+int asphtribo::register_styles(LAMMPS *lmp, void *regfunc, void *handle)
+{
+  int added = 0;
+  for (const Style &s : styles) {
+    if (present(lmp, s)) continue;
+    if (regfunc && strcmp(s.kind, "atom") != 0) {
+      // LAMMPS' registry has no atom-style kind: those go straight into the map
+      lammpsplugin_t p;
+      p.version = lmp->version;
+      p.style = s.kind;
+      p.name = s.name;
+      p.info = s.info;
+      p.author = "ASPH-TRIBO developers";
+      if (s.make1)
+        p.creator.v1 = s.make1;
+      else
+        p.creator.v2 = s.make2;
+      p.handle = handle;
+      ((lammpsplugin_regfunc) regfunc)(&p, (void *) lmp);
+    } else {
+      insert(lmp, s);
+    }
+    ++added;
+  }
+  // LAMMPS without the PLUGIN package: accept `plugin load asphtriboplugin.so`
+  if (!lmp->input->command_map->count("plugin")) {
+    (*lmp->input->command_map)["plugin"] = (Input::CommandCreator) &make1<CommandPluginShim>;
+  }
+  return added;
+}
+
+std::string asphtribo::style_summary()
+{
+  std::string out;
+  for (const Style &s : styles) {
+    if (!out.empty()) out += ", ";
+    out += std::string(s.kind) + " style " + s.name;
+  }
+  return out;
+}
+
+int asphtribo::install_clear_hook()
+{
+  return install_post_create_hook(&reregister_after_clear);
+}
+
+void asphtribo::load(LAMMPS *lmp, const char *how, void *regfunc, void *handle)
+{
+  const int added = register_styles(lmp, regfunc, handle);
+  const int slots = install_clear_hook();
+  if (lmp->comm->me != 0) return;
+  utils::logmesg(lmp, "ASPH-TRIBO {} ({}{}): {}\n", VERSION, how,
+                 added ? "" : ", styles present already", style_summary());
+  if (slots == 0)
+    lmp->error->warning(FLERR, "ASPH-TRIBO cannot hook LAMMPS::post_create() in this LAMMPS "
+                          "(statically linked?): its styles will not survive 'clear'");
+}
