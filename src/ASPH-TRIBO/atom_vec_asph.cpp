@@ -31,7 +31,10 @@ AtomVecASPH::AtomVecASPH(LAMMPS *lmp) : AtomVec(lmp)
   atom->add_peratom_change_columns("smd_stress", asphtribo::layout::NS);
 
   // fields_data_atom must match the Atoms section of data files:
-  //   id type rho u x y z G11 G12 G13 G21 G22 G23 G31 G32 G33 Sxx Syy Szz Sxy Sxz Syz x0 y0 z0
+  //   id type rho u x y z x0 y0 z0
+  // G and S are not in data files: LAMMPS 29Sep2021 reads at most 255
+  // characters of a data-file line, too few for 15 more doubles written exactly.
+  // Restart files carry them (exactly); after read_data, set G with asph_shape.
   fields_grow = (char *) "rho drho esph desph vest x0 smd_data_9 smd_stress";
   fields_copy = (char *) "rho drho esph desph vest x0 smd_data_9 smd_stress";
   fields_comm = (char *) "rho esph vest smd_data_9 smd_stress";
@@ -42,7 +45,7 @@ AtomVecASPH::AtomVecASPH(LAMMPS *lmp) : AtomVec(lmp)
   fields_exchange = (char *) "rho esph vest x0 smd_data_9 smd_stress";
   fields_restart = (char *) "rho esph vest x0 smd_data_9 smd_stress";
   fields_create = (char *) "rho drho esph desph vest x0 smd_data_9 smd_stress";
-  fields_data_atom = (char *) "id type rho esph x smd_data_9 smd_stress x0";
+  fields_data_atom = (char *) "id type rho esph x x0";
   fields_data_vel = (char *) "id v";
 
   setup_fields();
@@ -95,8 +98,7 @@ void AtomVecASPH::create_atom_post(int i)
 }
 
 /* ----------------------------------------------------------------------
-   check what AtomVec::data_atom() unpacked: rho > 0, u >= 0, finite numbers,
-   G either all zero (to be set by asph_shape) or symmetric positive definite
+   check what AtomVec::data_atom() unpacked: rho > 0, u >= 0, finite numbers
 ------------------------------------------------------------------------- */
 
 void AtomVecASPH::data_atom_post(int i)
@@ -108,18 +110,12 @@ void AtomVecASPH::data_atom_post(int i)
   };
   if (!std::isfinite(rho[i]) || rho[i] <= 0.0) bad("rho", rho[i], "must be > 0");
   if (!std::isfinite(esph[i]) || esph[i] < 0.0) bad("u", esph[i], "must be >= 0");
-  for (int k = 0; k < asphtribo::layout::NG; ++k)
-    if (!std::isfinite(gmat[i][k])) bad("a G component", gmat[i][k], "must be finite");
-  for (int k = 0; k < asphtribo::layout::NS; ++k)
-    if (!std::isfinite(stress[i][k])) bad("an S component", stress[i][k], "must be finite");
   for (int k = 0; k < 3; ++k)
     if (!std::isfinite(x0[i][k])) bad("an x0 component", x0[i][k], "must be finite");
 
-  const char *why = asphtribo::layout::check_G(gmat[i]);
-  if (why)
-    error->one(FLERR, "Atoms section of data file for atom_style asph: atom {} has G = ({}) {}",
-               id, asphtribo::layout::format_G(gmat[i]), why);
-
+  // not in the data file: G unset (asph_shape sets it), S = 0
+  for (int k = 0; k < asphtribo::layout::NG; ++k) gmat[i][k] = 0.0;
+  for (int k = 0; k < asphtribo::layout::NS; ++k) stress[i][k] = 0.0;
   drho[i] = desph[i] = 0.0;
   for (int k = 0; k < 3; ++k) vest[i][k] = 0.0;
 }

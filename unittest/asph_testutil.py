@@ -1,0 +1,95 @@
+"""Helpers shared by ASPH-TRIBO's LAMMPS-level tests (pytest).
+
+Paths come from the environment that CTest sets (unittest/CMakeLists.txt).
+Debian's LAMMPS aborts the process on any error, so scripts that are meant to
+fail run in a subprocess (run_lmp / expect_error)."""
+
+import os
+import re
+import subprocess
+import tempfile
+
+BUILD = os.environ.get("ASPHTRIBO_BUILD", "")
+SOURCE = os.environ.get("ASPHTRIBO_SOURCE", "")
+LMP_ASPH = os.environ.get("ASPHTRIBO_LMP_ASPH", "lmp_asph")
+PLUGIN = os.environ.get("ASPHTRIBO_PLUGIN", "asphtriboplugin.so")
+PLUGIN_HOST_LMP = os.environ.get("ASPHTRIBO_PLUGIN_HOST_LMP", "")
+MPIEXEC = os.environ.get("ASPHTRIBO_MPIEXEC") or "mpirun"
+PYTHON = "/usr/bin/python3"
+
+
+def clean_env():
+    """The environment for a child LAMMPS: without the variables that an MPI
+    initialised in this (pytest) process leaves behind, which break mpirun."""
+    keep = ("OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM",
+            "OMPI_MCA_rmaps_base_oversubscribe")
+    return {k: v for k, v in os.environ.items()
+            if k in keep or not k.startswith(("OMPI_", "PMIX_", "OPAL_", "PRTE_"))}
+
+
+def mpi_prefix(np):
+    if np <= 1:
+        return []
+    return [MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", str(np)]
+
+
+def run_lmp(script, np=1, exe=None, args=(), cwd=None, timeout=600):
+    """Run an input script (text) with lmp_asph (or `exe`); returns CompletedProcess
+    with .stdout/.stderr as text and .out = both."""
+    cwd = cwd or tempfile.mkdtemp(prefix="asph-")
+    path = os.path.join(cwd, "in.test")
+    with open(path, "w") as f:
+        f.write(script)
+    cmd = mpi_prefix(np) + [exe or LMP_ASPH, "-in", path, "-log", "none", *args]
+    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout,
+                       env=clean_env())
+    p.out = p.stdout + p.stderr
+    p.cwd = cwd
+    return p
+
+
+def run_python(code, np=1, cwd=None, timeout=600):
+    """Run Python code (text) with Debian's python3, optionally under mpirun."""
+    cwd = cwd or tempfile.mkdtemp(prefix="asph-")
+    path = os.path.join(cwd, "script.py")
+    with open(path, "w") as f:
+        f.write(code)
+    p = subprocess.run(mpi_prefix(np) + [PYTHON, path], cwd=cwd, capture_output=True,
+                       text=True, timeout=timeout, env=clean_env())
+    p.out = p.stdout + p.stderr
+    p.cwd = cwd
+    return p
+
+
+def expect_error(script, pattern, **kw):
+    """Run `script`; assert it fails with a LAMMPS 'ERROR' line matching `pattern`
+    (a regular expression), no crash, non-zero exit. Returns the error line."""
+    p = run_lmp(script, **kw)
+    assert p.returncode != 0, "expected failure, got success:\n" + p.out[-3000:]
+    assert p.returncode > 0 and p.returncode != 139, "crashed (signal):\n" + p.out[-3000:]
+    lines = [l for l in p.out.splitlines() if "ERROR" in l]
+    assert lines, "no ERROR line:\n" + p.out[-3000:]
+    assert any(re.search(pattern, l) for l in lines), \
+        "no ERROR matching %r in:\n%s" % (pattern, "\n".join(lines))
+    return next(l for l in lines if re.search(pattern, l))
+
+
+def new_lammps(*extra):
+    """A lammps.lammps() instance with ASPH-TRIBO registered, quiet."""
+    import asphtribo
+    return asphtribo.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite", *extra])
+
+
+def block_script(n=4, spacing=1.0, extra=""):
+    """A simple-cubic n^3 block of asph atoms (units micro, mass 1.061 pg); G, S,
+    rho, u are left at their create_atoms defaults (zero)."""
+    return f"""units micro
+atom_style asph
+atom_modify map array
+lattice sc {spacing}
+region box block 0 {n} 0 {n} 0 {n}
+create_box 1 box
+create_atoms 1 box
+mass 1 1.061
+{extra}
+"""

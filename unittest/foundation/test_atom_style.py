@@ -1,0 +1,158 @@
+"""atom_style asph: fields, defaults, data and restart round trips, bad input."""
+
+import os
+
+import numpy as np
+import pytest
+
+from asph_testutil import block_script, expect_error, new_lammps, run_lmp
+
+FIELDS = {"rho": 1, "esph": 1, "smd_data_9": 9, "smd_stress": 6, "x0": 3, "v": 3, "x": 3}
+
+
+def per_tag(lmp):
+    """All per-atom fields of the local atoms, sorted by atom ID."""
+    n = lmp.extract_global("nlocal")
+    tag = lmp.numpy.extract_atom("id").copy()
+    order = np.argsort(tag)
+    out = {"id": tag[order]}
+    for name in FIELDS:
+        out[name] = np.array(lmp.numpy.extract_atom(name), copy=True)[order]
+        assert len(out[name]) == n
+    return out
+
+
+def fill_random(lmp, seed=7):
+    """Arbitrary but valid values in every field (G symmetric positive definite)."""
+    rng = np.random.default_rng(seed)
+    n = lmp.extract_global("nlocal")
+    lmp.numpy.extract_atom("rho")[:] = 2.0 + rng.random(n)
+    lmp.numpy.extract_atom("esph")[:] = rng.random(n)
+    g = lmp.numpy.extract_atom("smd_data_9")
+    for i in range(n):
+        a = rng.normal(size=(3, 3))
+        g[i] = (a @ a.T + 0.5 * np.eye(3)).ravel()
+    lmp.numpy.extract_atom("smd_stress")[:] = rng.normal(size=(n, 6))
+    lmp.numpy.extract_atom("x0")[:] += rng.normal(size=(n, 3))
+    lmp.numpy.extract_atom("v")[:] = rng.normal(size=(n, 3))
+
+
+def test_create_atoms_defaults():
+    lmp = new_lammps()
+    lmp.commands_string(block_script(n=3))
+    d = per_tag(lmp)
+    np.testing.assert_array_equal(d["x0"], d["x"])      # x0 = where it was created
+    assert not d["smd_data_9"].any() and not d["smd_stress"].any()   # G unset, S = 0
+    assert not d["rho"].any() and not d["esph"].any()
+    lmp.close()
+
+
+def test_data_file_round_trip_is_exact(tmp_path):
+    # data files carry id type rho u x x0 and v exactly; G and S do not fit
+    # LAMMPS' 255-character data lines (documented) and come back unset / zero
+    lmp = new_lammps()
+    lmp.commands_string(block_script(n=3))
+    fill_random(lmp)
+    before = per_tag(lmp)
+    data = str(tmp_path / "asph.data")
+    lmp.command(f"write_data {data}")
+    lmp.command("clear")
+    lmp.commands_string(f"units micro\natom_style asph\natom_modify map array\nread_data {data}")
+    after = per_tag(lmp)
+    for name in ["id", "rho", "esph", "x", "x0", "v"]:
+        np.testing.assert_array_equal(after[name], before[name], err_msg=name)
+    assert not after["smd_data_9"].any() and not after["smd_stress"].any()
+    # the Atoms section has the documented columns (+ 3 image flags)
+    lines = open(data).read().split("Atoms # asph")[1].strip().splitlines()
+    assert len(lines[0].split()) == 13 and max(len(l) for l in lines) < 255
+    lmp.close()
+
+
+def test_restart_round_trip_is_exact(tmp_path):
+    lmp = new_lammps()
+    lmp.commands_string(block_script(n=3))
+    fill_random(lmp, seed=11)
+    before = per_tag(lmp)
+    rst = str(tmp_path / "asph.restart")
+    lmp.command(f"write_restart {rst}")
+    lmp.command("clear")
+    lmp.commands_string(f"atom_modify map array\nread_restart {rst}")
+    after = per_tag(lmp)
+    for name in ["id"] + list(FIELDS):
+        np.testing.assert_array_equal(after[name], before[name], err_msg=name)
+    lmp.close()
+
+
+def test_property_atom_names(tmp_path):
+    data = tmp_path / "d.data"
+    data.write_text(data_file(GOOD).replace("1 atoms", "2 atoms") + GOOD.replace("1 1 2.648 0.0", "2 1 3.0 0.5") + "\n")
+    p = run_lmp(f"units micro\natom_style asph\nread_data {data}\n"
+                "compute p all property/atom rho u\ncompute s all reduce sum c_p[1] c_p[2]\n"
+                "thermo_style custom c_s[1] c_s[2]\nrun 0\n"
+                'print "sums $(c_s[1]:%.6f) $(c_s[2]:%.6f)"\n')
+    assert "sums 5.648000 0.500000" in p.out, p.out[-2000:]
+
+
+def test_bad_atom_style_argument():
+    expect_error("units micro\natom_style asph 3\n", r"atom_style asph.*no arguments, got '3'")
+    expect_error("units micro\natom_style asph bogus\n", r"atom_style asph.*got 'bogus'")
+
+
+GOOD = "1 1 2.648 0.0 0.5 0.5 0.5 0.5 0.5 0.5"
+
+
+def data_file(line):
+    return f"""LAMMPS data file for a test
+
+1 atoms
+1 atom types
+
+0 2 xlo xhi
+0 2 ylo yhi
+0 2 zlo zhi
+
+Masses
+
+1 1.061
+
+Atoms # asph
+
+{line}
+"""
+
+
+def read_data_script(line, tmpdir):
+    path = os.path.join(tmpdir, "bad.data")
+    with open(path, "w") as f:
+        f.write(data_file(line))
+    return f"units micro\natom_style asph\nread_data {path}\nrun 0\n"
+
+
+def test_good_data_line_reads(tmp_path):
+    p = run_lmp(read_data_script(GOOD, str(tmp_path)) + 'print "n=$(atoms)"\n')
+    assert p.returncode == 0 and "n=1" in p.out, p.out[-2000:]
+
+
+@pytest.mark.parametrize("line,pattern", [
+    (GOOD.rsplit(" ", 1)[0], r"Incorrect atom format in data file"),                 # 9 columns
+    (GOOD + " 7", r"Incorrect atom format in data file"),                            # 11 columns
+    (GOOD.replace("2.648", "-1.0", 1), r"atom 1 has rho = -1 \(must be > 0\)"),
+    (GOOD.replace("2.648", "0", 1), r"atom 1 has rho = 0 \(must be > 0\)"),
+    (GOOD.replace("2.648 0.0", "2.648 -0.5", 1), r"atom 1 has u = -0.5 \(must be >= 0\)"),
+    (GOOD.replace("2.648", "abc", 1), r"Expected floating point parameter"),
+])
+def test_malformed_data_lines(tmp_path, line, pattern):
+    expect_error(read_data_script(line, str(tmp_path)), pattern)
+
+
+def test_truncated_restart_file_is_an_error(tmp_path):
+    lmp = new_lammps()
+    lmp.commands_string(block_script(n=3))
+    fill_random(lmp)
+    rst = str(tmp_path / "full.restart")
+    lmp.command(f"write_restart {rst}")
+    lmp.close()
+    raw = open(rst, "rb").read()
+    cut = str(tmp_path / "cut.restart")
+    open(cut, "wb").write(raw[: len(raw) // 2])
+    expect_error(f"read_restart {cut}\n", r"ERROR")
