@@ -47,40 +47,39 @@ def test_create_atoms_defaults():
     lmp.close()
 
 
+def round_trip(write, read, seed):
+    """Fill a block with random valid state, write it, `clear`, read it back;
+    returns (before, after) sorted by atom ID."""
+    lmp = new_lammps()
+    lmp.commands_string(block_script(n=3))
+    fill_random(lmp, seed=seed)
+    before = per_tag(lmp)
+    lmp.command(write)
+    lmp.command("clear")
+    lmp.commands_string("units micro\natom_style asph\natom_modify map array\n" + read)
+    after = per_tag(lmp)
+    lmp.close()
+    return before, after
+
+
 def test_data_file_round_trip_is_exact(tmp_path):
     # data files carry id type rho u x x0 and v exactly; G and S do not fit
     # LAMMPS' 255-character data lines (documented) and come back unset / zero
-    lmp = new_lammps()
-    lmp.commands_string(block_script(n=3))
-    fill_random(lmp)
-    before = per_tag(lmp)
     data = str(tmp_path / "asph.data")
-    lmp.command(f"write_data {data}")
-    lmp.command("clear")
-    lmp.commands_string(f"units micro\natom_style asph\natom_modify map array\nread_data {data}")
-    after = per_tag(lmp)
+    before, after = round_trip(f"write_data {data}", f"read_data {data}", seed=7)
     for name in ["id", "rho", "esph", "x", "x0", "v"]:
         np.testing.assert_array_equal(after[name], before[name], err_msg=name)
     assert not after["smd_data_9"].any() and not after["smd_stress"].any()
     # the Atoms section has the documented columns (+ 3 image flags)
     lines = open(data).read().split("Atoms # asph")[1].strip().splitlines()
     assert len(lines[0].split()) == 13 and max(len(l) for l in lines) < 255
-    lmp.close()
 
 
 def test_restart_round_trip_is_exact(tmp_path):
-    lmp = new_lammps()
-    lmp.commands_string(block_script(n=3))
-    fill_random(lmp, seed=11)
-    before = per_tag(lmp)
     rst = str(tmp_path / "asph.restart")
-    lmp.command(f"write_restart {rst}")
-    lmp.command("clear")
-    lmp.commands_string(f"atom_modify map array\nread_restart {rst}")
-    after = per_tag(lmp)
+    before, after = round_trip(f"write_restart {rst}", f"read_restart {rst}", seed=11)
     for name in ["id"] + list(FIELDS):
         np.testing.assert_array_equal(after[name], before[name], err_msg=name)
-    lmp.close()
 
 
 def test_property_atom_names(tmp_path):
