@@ -3,8 +3,12 @@
 #include "asph_register.h"
 
 #include "asph_clear_hook.h"
+#include "asph_shape.h"
 #include "atom_vec_asph.h"
 #include "command_plugin_shim.h"
+#include "fix_asph.h"
+#include "pair_asph.h"
+#include "compute_asph_atom.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -41,6 +45,11 @@ struct Style {
 // Every style of the package, in the order `plugin list` shows them.
 const Style styles[] = {
     {"atom", "asph", "ASPH solid: rho, u, G, S, x0", &make1<AtomVecASPH>, nullptr},
+    {"pair", "asph", "ASPH solid: forces, drho, du, L, dS/dt, dG/dt", &make1<PairASPH>, nullptr},
+    {"fix", "asph", "ASPH time integration of x, v, rho, u, S, G", nullptr, &make2<FixASPH>},
+    {"command", "asph_shape", "set ASPH kernel shape G (eq. 7-9)", &make1<ASPHShape>, nullptr},
+    {"compute", "asph/atom", "per-atom G, S, rho, u, p, c, kernel semi-axes", nullptr,
+     &make2<ComputeASPHAtom>},
 };
 
 bool present(LAMMPS *lmp, const Style &s)

@@ -1,0 +1,170 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   ASPH-TRIBO: small pointwise helpers used by pair_style asph and fix asph
+   beside asph_math.h (no LAMMPS, no state). Layout as in asph_math.h:
+   G full 3x3 row-major double[9], S Voigt double[6].
+------------------------------------------------------------------------- */
+
+#ifndef ASPHTRIBO_ASPH_PAIR_MATH_H
+#define ASPHTRIBO_ASPH_PAIR_MATH_H
+
+#include "asph_math.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace asphtribo {
+namespace pairmath {
+
+  using math::Mat3;
+  using math::Vec3;
+
+  // eigenvalues of the symmetric part, ascending
+  inline Vec3 sym_eigenvalues(const Mat3 &G)
+  {
+    Eigen::SelfAdjointEigenSolver<Mat3> es(math::symmetrize(G), Eigen::EigenvaluesOnly);
+    return es.eigenvalues();
+  }
+
+  // Sylvester's criterion on a symmetric 3x3 stored row-major: all leading
+  // principal minors > 0. Cheaper than an eigen solve, for the per-step check.
+  inline bool is_spd9(const double *g)
+  {
+    const double m1 = g[0];
+    const double m2 = g[0] * g[4] - g[1] * g[3];
+    const double m3 = g[0] * (g[4] * g[8] - g[5] * g[7]) - g[1] * (g[3] * g[8] - g[5] * g[6]) +
+        g[2] * (g[3] * g[7] - g[4] * g[6]);
+    return m1 > 0.0 && m2 > 0.0 && m3 > 0.0 && std::isfinite(m3);
+  }
+
+  // replace G by its symmetric part, in place (round-off of the update)
+  inline void symmetrize9(double *g)
+  {
+    const double a = 0.5 * (g[1] + g[3]), b = 0.5 * (g[2] + g[6]), c = 0.5 * (g[5] + g[7]);
+    g[1] = g[3] = a;
+    g[2] = g[6] = b;
+    g[5] = g[7] = c;
+  }
+
+  // sigma/rho^2 of eq. 13 in Voigt order, for the per-atom table of the pair loop
+  inline void stress_over_rho2_sym6(double p, const double *S, double rho, double *out)
+  {
+    const double r2 = 1.0 / (rho * rho);
+    for (int k = 0; k < 3; ++k) out[k] = (S[k] - p) * r2;
+    for (int k = 3; k < 6; ++k) out[k] = S[k] * r2;
+  }
+
+  // CFL signal speed: bulk sound speed of the EOS and the elastic (longitudinal)
+  // contribution of the shear modulus, c_sig^2 = c^2 + (4/3) mu_s / rho
+  inline double signal_speed(double c, double mu_s, double rho)
+  {
+    return std::sqrt(c * c + (4.0 / 3.0) * mu_s / rho);
+  }
+
+  // shortest kernel axis h_min = 1/lambda_max(G): the length the CFL condition uses
+  inline double shortest_axis(const Mat3 &G)
+  {
+    return 1.0 / sym_eigenvalues(G)(2);
+  }
+
+}    // namespace pairmath
+
+// ---------------------------------------------------------------- parameters of pair_style asph
+
+namespace params {
+
+  // material and model parameters (pair_style asph keywords, model.md 2-5)
+  struct Params {
+    double alpha_W;     // kernel exponent, eq. 10
+    double h_cr;        // heat capacity ratio of the EOS, p = (h_cr - 1) rho u
+    double alpha_Pi;    // linear artificial viscosity, eq. 12
+    double beta_Pi;     // quadratic artificial viscosity, eq. 12
+    double eps;         // regulariser of mu_i, eq. 12
+    double shear;       // shear modulus mu_s, eq. 14
+    double eta_cut;     // kernel truncation |G r| < eta_cut
+  };
+
+  // defaults: the paper's values, eps of model.md 4; shear, eta_cut < 0: not set yet
+  constexpr Params DEFAULTS = {0.1, 1.4, 2.0, 5.0, 0.01, -1.0, -1.0};
+
+  // one settable parameter: name, member, lower bound (strict or not), and
+  // whether a material file must give it
+  struct ParamSpec {
+    const char *name;
+    double Params::*member;
+    double lower;
+    bool strict, required_in_file;
+  };
+
+  constexpr ParamSpec param_specs[] = {
+      {"alpha_W", &Params::alpha_W, 0.0, true, true},
+      {"h_cr", &Params::h_cr, 1.0, false, true},
+      {"alpha_Pi", &Params::alpha_Pi, 0.0, false, true},
+      {"beta_Pi", &Params::beta_Pi, 0.0, false, true},
+      {"eps", &Params::eps, 0.0, true, true},
+      {"shear", &Params::shear, 0.0, false, true},
+      {"eta_cut", &Params::eta_cut, 0.0, true, false},
+  };
+  constexpr int NPARAM = sizeof(param_specs) / sizeof(param_specs[0]);
+
+  // material-file entries for the set-up tools, not used by the pair
+  inline bool is_info_key(const std::string &key)
+  {
+    return key == "density" || key == "mass";
+  }
+
+  inline int param_index(const std::string &key)
+  {
+    for (int k = 0; k < NPARAM; ++k)
+      if (key == param_specs[k].name) return k;
+    return -1;
+  }
+
+  // the whole string as a number (inf and nan included): true and `out`
+  inline bool parse_number(const std::string &s, double &out)
+  {
+    char *end = nullptr;
+    out = std::strtod(s.c_str(), &end);
+    return !s.empty() && end && *end == '\0';
+  }
+
+  // "" if `value` is valid for parameter k (stored in out), else what is wrong
+  inline std::string check_value(int k, const std::string &value, double &out)
+  {
+    const ParamSpec &p = param_specs[k];
+    if (!parse_number(value, out)) return "is not a number";
+    if (!std::isfinite(out)) return "is not finite";
+    if (p.strict ? out > p.lower : out >= p.lower) return "";
+    char buf[32];
+    snprintf(buf, sizeof(buf), "must be %s %g", p.strict ? ">" : ">=", p.lower);
+    return buf;
+  }
+
+  // a LAMMPS type range: "3", "*", "2*", "*4", "2*4"; false if malformed or
+  // outside 1..ntypes
+  inline bool parse_type_range(const std::string &s, int ntypes, int &lo, int &hi)
+  {
+    auto number = [](const std::string &t, int &v) {
+      if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos)
+        return false;
+      v = std::atoi(t.c_str());
+      return true;
+    };
+    const auto star = s.find('*');
+    if (star == std::string::npos) {
+      if (!number(s, lo)) return false;
+      hi = lo;
+    } else {
+      lo = 1;
+      hi = ntypes;
+      if (star > 0 && !number(s.substr(0, star), lo)) return false;
+      if (star + 1 < s.size() && !number(s.substr(star + 1), hi)) return false;
+    }
+    return lo >= 1 && hi <= ntypes && lo <= hi;
+  }
+
+}    // namespace params
+}    // namespace asphtribo
+
+#endif

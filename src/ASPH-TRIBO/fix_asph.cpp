@@ -1,0 +1,376 @@
+/* ----------------------------------------------------------------------
+   ASPH-TRIBO: fix asph; see fix_asph.h and doc/fix_asph.md.
+
+   Per step (dt), for the atoms of the group, q = (rho, u, S, G):
+     initial_integrate   vest = v + dt f/m            full-step velocity estimate
+                         v   += dt/2 f/m              half kick
+                         x   += dt v                  drift
+                         q   += dt qdot_n             full-step estimate (Heun predictor)
+     pair compute        rates f, qdot_{n+1} at (x_{n+1}, vest, q estimate)
+     final_integrate     v   += dt/2 f/m              second half kick
+                         q   += dt/2 (qdot_{n+1} - qdot_n)
+   so that q_{n+1} = q_n + dt/2 (qdot_n + qdot_{n+1}), the same two half kicks
+   as v, with the rates taken at the full-step estimates of v and q.
+------------------------------------------------------------------------- */
+
+#include "fix_asph.h"
+
+#include "asph_compat.h"
+#include "asph_layout.h"
+#include "asph_math.h"
+#include "asph_pair_math.h"
+#include "pair_asph.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+namespace am = asphtribo::math;
+namespace pm = asphtribo::pairmath;
+
+namespace {
+constexpr int NRATE = 17;    // drho, du, dS (6), dG (9)
+constexpr int IS = 2, IG = 8;
+constexpr double INF = std::numeric_limits<double>::infinity();
+
+// positive finite number or an error naming the keyword and the value
+double positive(Error *error, const char *key, const char *value)
+{
+  double x = 0.0;
+  if (!asphtribo::params::parse_number(value, x) || !(x > 0.0) || !std::isfinite(x))
+    error->all(FLERR, "fix asph: {} = '{}' must be a number > 0", key, value);
+  return x;
+}
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+FixASPH::FixASPH(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), cfl(0.3), adaptive(0), dtmax(0.0), dt_cfl(INF), cfl_step(-1),
+    rate0(nullptr), vgrad(nullptr)
+{
+  if (!utils::strmatch(atom->atom_style, "^asph$"))
+    error->all(FLERR, "fix asph requires atom_style asph (not {})", atom->atom_style);
+
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (key != "cfl" && key != "dtmax")
+      error->all(FLERR, "fix asph: unknown keyword '{}' (known: cfl dtmax)", key);
+    if (iarg + 1 >= narg) error->all(FLERR, "fix asph: keyword {} needs a value", key);
+    if (key == "cfl") {
+      cfl = positive(error, "cfl", arg[iarg + 1]);
+      adaptive = 1;
+    } else {
+      dtmax = positive(error, "dtmax", arg[iarg + 1]);
+    }
+  }
+  if (dtmax > 0.0 && !adaptive)
+    error->all(FLERR, "fix asph: keyword dtmax needs keyword cfl (the adaptive time step)");
+
+  time_integrate = 1;
+  scalar_flag = 1;    // CFL time step estimate
+  vector_flag = 1;    // internal, kinetic, total energy of the group
+  size_vector = 3;
+  global_freq = 1;
+  extscalar = 0;
+  extvector = 1;
+  peratom_flag = 1;    // L
+  size_peratom_cols = 9;
+  peratom_freq = 1;
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  for (int i = 0; i < atom->nmax; i++) {
+    for (int k = 0; k < NRATE; k++) rate0[i][k] = 0.0;
+    for (int k = 0; k < 9; k++) vgrad[i][k] = 0.0;
+  }
+}
+
+FixASPH::~FixASPH()
+{
+  atom->delete_callback(id, Atom::GROW);
+  memory->destroy(rate0);
+  memory->destroy(vgrad);
+}
+
+int FixASPH::setmask()
+{
+  int mask = INITIAL_INTEGRATE | FINAL_INTEGRATE;
+  if (adaptive) mask |= END_OF_STEP;
+  return mask;
+}
+
+/* ----------------------------------------------------------------------
+   find the pair_style asph instance(s); vest = v for the first force call
+------------------------------------------------------------------------- */
+
+void FixASPH::init()
+{
+  std::vector<PairASPH *> pairs;
+  // pair_match returns the k-th asph sub-style of hybrid, or the only one again
+  for (int k = 1; k <= atom->ntypes * atom->ntypes + 1; ++k) {
+    auto p = dynamic_cast<PairASPH *>(force->pair_match("^asph$", 0, k));
+    if (!p || (!pairs.empty() && p == pairs.back())) break;
+    pairs.push_back(p);
+  }
+  if (pairs.empty()) error->all(FLERR, "fix asph requires pair_style asph (or a hybrid sub-style)");
+  owner.assign(atom->ntypes + 1, nullptr);
+  for (auto p : pairs)
+    for (int t = 1; t <= atom->ntypes; ++t)
+      if (p->has_type(t)) {
+        if (owner[t] && owner[t] != p)
+          error->all(FLERR,
+                     "fix asph: atom type {} has pair_coeff in two pair_style asph "
+                     "instances (one instance per type)",
+                     t);
+        owner[t] = p;
+      }
+
+  // the first rates of a run are those of the state itself: vest = v for all
+  // atoms (the borders of Verlet::setup then carry it to the ghosts); atoms
+  // outside every fix asph group keep this vest during the run
+  double **v = atom->v, **vest = atom->vest;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < 3; k++) vest[i][k] = v[i][k];
+}
+
+void FixASPH::setup(int /*vflag*/)
+{
+  copy_velgrad();
+  dt_cfl = cfl_estimate(true);
+  if (adaptive)
+    end_of_step();
+  else if (update->dt > dt_cfl && comm->me == 0)
+    error->warning(FLERR, "fix asph: timestep {} is larger than the CFL estimate {:.6g}",
+                   update->dt, dt_cfl);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixASPH::initial_integrate(int /*vflag*/)
+{
+  const double dt = update->dt, dtf = 0.5 * dt * force->ftm2v;
+  double **x = atom->x, **v = atom->v, **f = atom->f, **vest = atom->vest;
+  double *rho = atom->rho, *u = atom->esph, *drho = atom->drho, *du = atom->desph;
+  double **gmat = atom->smd_data_9, **smat = atom->smd_stress;
+  const double *mass = atom->mass;
+  const int *type = atom->type, *mask = atom->mask;
+  int nlocal = atom->nlocal;
+  if (igroup == atom->firstgroup) nlocal = atom->nfirst;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double dtfm = dtf / mass[type[i]];
+    for (int k = 0; k < 3; k++) {
+      vest[i][k] = v[i][k] + 2.0 * dtfm * f[i][k];
+      v[i][k] += dtfm * f[i][k];
+      x[i][k] += dt * v[i][k];
+    }
+
+    double *r = rate0[i];
+    r[0] = drho[i];
+    r[1] = du[i];
+    PairASPH *p = owner[type[i]];
+    for (int k = 0; k < 6; k++) r[IS + k] = p ? p->dSdt()[i][k] : 0.0;
+    for (int k = 0; k < 9; k++) r[IG + k] = p ? p->dGdt()[i][k] : 0.0;
+
+    rho[i] += dt * r[0];
+    u[i] += dt * r[1];
+    for (int k = 0; k < 6; k++) smat[i][k] += dt * r[IS + k];
+    for (int k = 0; k < 9; k++) gmat[i][k] += dt * r[IG + k];
+    pm::symmetrize9(gmat[i]);
+    check_state(i, "full-step estimate");
+  }
+}
+
+void FixASPH::final_integrate()
+{
+  const double dt = update->dt, dtf = 0.5 * dt * force->ftm2v, h = 0.5 * dt;
+  double **v = atom->v, **f = atom->f;
+  double *rho = atom->rho, *u = atom->esph, *drho = atom->drho, *du = atom->desph;
+  double **gmat = atom->smd_data_9, **smat = atom->smd_stress;
+  const double *mass = atom->mass;
+  const int *type = atom->type, *mask = atom->mask;
+  int nlocal = atom->nlocal;
+  if (igroup == atom->firstgroup) nlocal = atom->nfirst;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double dtfm = dtf / mass[type[i]];
+    for (int k = 0; k < 3; k++) v[i][k] += dtfm * f[i][k];
+
+    const double *r = rate0[i];
+    PairASPH *p = owner[type[i]];
+    rho[i] += h * (drho[i] - r[0]);
+    u[i] += h * (du[i] - r[1]);
+    if (p) {
+      const double *dS = p->dSdt()[i], *dG = p->dGdt()[i];
+      for (int k = 0; k < 6; k++) smat[i][k] += h * (dS[k] - r[IS + k]);
+      for (int k = 0; k < 9; k++) gmat[i][k] += h * (dG[k] - r[IG + k]);
+    }
+    pm::symmetrize9(gmat[i]);
+    check_state(i, "end of step");
+  }
+  copy_velgrad();
+}
+
+/* ----------------------------------------------------------------------
+   G must stay symmetric positive definite and rho positive
+------------------------------------------------------------------------- */
+
+void FixASPH::check_state(int i, const char *when)
+{
+  const double *g = atom->smd_data_9[i];
+  if (!owner[atom->type[i]]) return;
+  if (!pm::is_spd9(g))
+    error->one(FLERR,
+               "fix asph: G of atom {} is not positive definite at step {} ({}): G = ({}); "
+               "the time step is too large",
+               atom->tag[i], update->ntimestep, when, asphtribo::layout::format_G(g));
+  if (!(atom->rho[i] > 0.0))
+    error->one(FLERR, "fix asph: rho of atom {} is {} at step {} ({}); the time step is too large",
+               atom->tag[i], atom->rho[i], update->ntimestep, when);
+}
+
+void FixASPH::copy_velgrad()
+{
+  const int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++) {
+    PairASPH *p = owner[type[i]];
+    for (int k = 0; k < 9; k++) vgrad[i][k] = p ? p->velgrad()[i][k] : 0.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   dt_cfl = C min_i h_min,i / c_sig,i,  h_min = 1/lambda_max(G),
+   c_sig^2 = c^2 + (4/3) mu_s / rho  (over the group, all ranks)
+------------------------------------------------------------------------- */
+
+double FixASPH::cfl_estimate(bool log)
+{
+  struct {
+    double value;
+    int rank;
+  } mine = {INF, comm->me}, best;
+  int imin = -1;
+  double hmin = 0.0, cmin = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    PairASPH *p = owner[atom->type[i]];
+    if (!(atom->mask[i] & groupbit) || !p) continue;
+    const auto &par = p->params();
+    const double rho = atom->rho[i];
+    const double c =
+        am::eos_sound_speed(par.h_cr, rho, am::eos_pressure(par.h_cr, rho, atom->esph[i]));
+    const double csig = pm::signal_speed(c, par.shear, rho);
+    if (!(csig > 0.0)) continue;
+    const double h = pm::shortest_axis(am::load_mat9(atom->smd_data_9[i]));
+    if (cfl * h / csig < mine.value) {
+      mine.value = cfl * h / csig;
+      imin = i;
+      hmin = h;
+      cmin = csig;
+    }
+  }
+  MPI_Allreduce(&mine, &best, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+  cfl_step = update->ntimestep;
+  if (log && std::isfinite(best.value)) {
+    double info[3] = {imin >= 0 ? (double) atom->tag[imin] : 0.0, hmin, cmin};
+    MPI_Bcast(info, 3, MPI_DOUBLE, best.rank, world);
+    if (comm->me == 0)
+      utils::logmesg(lmp,
+                     "fix asph: CFL time step {:.6g} = C h_min/c_sig with C = {}, limited by "
+                     "atom {} (h_min = 1/lambda_max(G) = {:.6g}, c_sig = {:.6g}); {}\n",
+                     best.value, cfl, (tagint) info[0], info[1], info[2],
+                     adaptive ? "adaptive time step" : "time step not changed");
+  } else if (log && comm->me == 0) {
+    utils::logmesg(lmp, "fix asph: no CFL limit (zero signal speed)\n");
+  }
+  return best.value;
+}
+
+/* ----------------------------------------------------------------------
+   adaptive step: update->dt = min(dt_cfl, dtmax), as fix dt/reset does
+------------------------------------------------------------------------- */
+
+void FixASPH::end_of_step()
+{
+  dt_cfl = cfl_estimate(false);
+  double dt = dt_cfl;
+  if (dtmax > 0.0) dt = std::fmin(dt, dtmax);
+  if (!std::isfinite(dt) || dt == update->dt) return;
+
+  update->update_time();    // atime, atimestep up to now with the old dt
+  update->dt = dt;
+  update->dt_default = 0;
+  if (force->pair) force->pair->reset_dt();
+  for (int i = 0; i < modify->nfix; i++) modify->fix[i]->reset_dt();
+}
+
+double FixASPH::compute_scalar()
+{
+  if (owner.empty()) return dt_cfl;    // before the first run (init finds the pair)
+  if (!adaptive || cfl_step != update->ntimestep) dt_cfl = cfl_estimate(false);
+  return dt_cfl;
+}
+
+// 0: internal energy sum m u, 1: kinetic energy sum m v^2/2, 2: their sum (model.md 3)
+double FixASPH::compute_vector(int n)
+{
+  double e[2] = {0.0, 0.0}, all[2];
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double m = atom->mass[atom->type[i]];
+    const double *v = atom->v[i];
+    e[0] += m * atom->esph[i];
+    e[1] += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * force->mvv2e;
+  }
+  MPI_Allreduce(e, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  return n < 2 ? all[n] : all[0] + all[1];
+}
+
+/* ----------------------------------------------------------------------
+   per-atom storage: the rates of the step start (needed only inside a step,
+   so atoms that migrate between initial and final integrate take them along)
+------------------------------------------------------------------------- */
+
+void FixASPH::grow_arrays(int nmax)
+{
+  memory->grow(rate0, nmax, NRATE, "fix_asph:rate0");
+  memory->grow(vgrad, nmax, 9, "fix_asph:vgrad");
+  array_atom = vgrad;
+}
+
+void FixASPH::copy_arrays(int i, int j, int /*delflag*/)
+{
+  memcpy(rate0[j], rate0[i], NRATE * sizeof(double));
+  memcpy(vgrad[j], vgrad[i], 9 * sizeof(double));
+}
+
+int FixASPH::pack_exchange(int i, double *buf)
+{
+  for (int k = 0; k < NRATE; k++) buf[k] = rate0[i][k];
+  for (int k = 0; k < 9; k++) buf[NRATE + k] = vgrad[i][k];
+  return NRATE + 9;
+}
+
+int FixASPH::unpack_exchange(int nlocal, double *buf)
+{
+  for (int k = 0; k < NRATE; k++) rate0[nlocal][k] = buf[k];
+  for (int k = 0; k < 9; k++) vgrad[nlocal][k] = buf[NRATE + k];
+  return NRATE + 9;
+}
+
+double FixASPH::memory_usage()
+{
+  return (double) atom->nmax * (NRATE + 9) * sizeof(double);
+}

@@ -1,0 +1,62 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   ASPH-TRIBO: fix asph, time integration of x, v, rho, u, S, G of an ASPH
+   solid (pair_style asph supplies the rates); optional CFL-adaptive time
+   step. See doc/fix_asph.md for the scheme.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(asph,FixASPH);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_ASPH_H
+#define LMP_FIX_ASPH_H
+
+#include "fix.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairASPH;
+
+class FixASPH : public Fix {
+ public:
+  FixASPH(class LAMMPS *, int, char **);
+  ~FixASPH() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void initial_integrate(int) override;
+  void final_integrate() override;
+  void end_of_step() override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  double memory_usage() override;
+
+ private:
+  double cfl;         // Courant number C
+  int adaptive;       // 1: reset update->dt to the CFL estimate every step
+  double dtmax;       // upper bound of the adaptive step (0: none)
+  double dt_cfl;      // last estimate
+  bigint cfl_step;    // step of that estimate
+
+  std::vector<PairASPH *> owner;    // per atom type: the pair_style asph that has it
+  double **rate0;                   // rates at the start of the step: drho, du, dS (6), dG (9)
+  double **vgrad;                   // per-atom output: L (9, row-major)
+
+  double cfl_estimate(bool log);
+  void check_state(int i, const char *when);
+  void copy_velgrad();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

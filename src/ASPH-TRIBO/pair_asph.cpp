@@ -1,0 +1,534 @@
+/* ----------------------------------------------------------------------
+   ASPH-TRIBO: pair style asph; see pair_asph.h and doc/pair_asph.md.
+   Equation numbers are the paper's, errata those of model.md.
+------------------------------------------------------------------------- */
+
+#include "pair_asph.h"
+
+#include "asph_compat.h"
+#include "asph_layout.h"
+#include "asph_math.h"
+#include "asph_pair_math.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "potential_file_reader.h"
+#include "tokenizer.h"
+#include "update.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+using namespace LAMMPS_NS;
+namespace am = asphtribo::math;
+namespace pm = asphtribo::pairmath;
+namespace pp = asphtribo::params;
+using am::Mat3;
+using am::Vec3;
+
+namespace {
+
+inline void add9(double *dst, const Mat3 &m)
+{
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) dst[3 * a + b] += m(a, b);
+}
+
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PairASPH::PairASPH(LAMMPS *lmp) : Pair(lmp)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  comm_reverse = 9;    // L
+  par = pp::DEFAULTS;
+  cut = nullptr;
+  typeflag = nullptr;
+  nmax = 0;
+  L = dS = dG = sr = nullptr;
+  detG = csound = nullptr;
+  diagnose = 0;
+  npairs_cut = npairs_kernel = 0.0;
+}
+
+PairASPH::~PairASPH()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(cut);
+    memory->destroy(typeflag);
+  }
+  memory->destroy(L);
+  memory->destroy(dS);
+  memory->destroy(dG);
+  memory->destroy(sr);
+  memory->destroy(detG);
+  memory->destroy(csound);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairASPH::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(cut, n + 1, n + 1, "pair:cut");
+  memory->create(typeflag, n + 1, "pair:typeflag");
+  for (int i = 0; i <= n; i++) {
+    typeflag[i] = 0;
+    for (int j = 0; j <= n; j++) setflag[i][j] = 0, cut[i][j] = 0.0;
+  }
+}
+
+void PairASPH::grow_peratom()
+{
+  nmax = atom->nmax;
+  memory->grow(L, nmax, 9, "pair:asph:L");
+  memory->grow(dS, nmax, 6, "pair:asph:dS");
+  memory->grow(dG, nmax, 9, "pair:asph:dG");
+  memory->grow(sr, nmax, 6, "pair:asph:sr");
+  memory->grow(detG, nmax, "pair:asph:detG");
+  memory->grow(csound, nmax, "pair:asph:c");
+}
+
+/* ----------------------------------------------------------------------
+   one pass over the half list: f (eq. 2), drho (eq. 1), du (eq. 3), L (eq. 5)
+------------------------------------------------------------------------- */
+
+void PairASPH::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  if (atom->nmax > nmax) grow_peratom();
+
+  double **x = atom->x, **f = atom->f, **vest = atom->vest;
+  double **gmat = atom->smd_data_9, **smat = atom->smd_stress;
+  double *rho = atom->rho, *u = atom->esph, *drho = atom->drho, *du = atom->desph;
+  double *mass = atom->mass;
+  int *type = atom->type;
+
+  std::vector<double> semi_axis;
+  if (diagnose) {
+    semi_axis.assign(atom->ntypes + 1, 0.0);
+    check_atoms(semi_axis.data());
+  }
+
+  // per-atom tables, ghosts included: det G, c (eq. 12 text), sigma/rho^2 (eq. 13)
+  for (int i = 0; i < nall; ++i) {
+    for (int k = 0; k < 9; ++k) L[i][k] = 0.0;
+    if (!typeflag[type[i]]) {
+      detG[i] = csound[i] = 0.0;
+      for (int k = 0; k < 6; ++k) sr[i][k] = 0.0;
+      continue;
+    }
+    detG[i] = am::load_mat9(gmat[i]).determinant();
+    const double p = am::eos_pressure(par.h_cr, rho[i], u[i]);
+    csound[i] = am::eos_sound_speed(par.h_cr, rho[i], p);
+    pm::stress_over_rho2_sym6(p, smat[i], rho[i], sr[i]);
+  }
+
+  const am::KernelParams kp = am::kernel_params(par.alpha_W, par.eta_cut);
+  const am::ViscParams vp = {par.alpha_Pi, par.beta_Pi, par.eps};
+  const int inum = list->inum;
+  int *ilist = list->ilist, *numneigh = list->numneigh, **firstneigh = list->firstneigh;
+  double ncut = 0.0, nkernel = 0.0;
+
+  for (int ii = 0; ii < inum; ++ii) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const Vec3 xi = am::load_vec3(x[i]), vi = am::load_vec3(vest[i]);
+    const Mat3 Gi = am::load_mat9(gmat[i]), sri = am::load_sym6(sr[i]);
+    const double mi = mass[itype], rhoi = rho[i];
+    Vec3 ai = Vec3::Zero();
+    Mat3 Li = Mat3::Zero();
+    double drhoi = 0.0, dui = 0.0;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+
+    for (int jj = 0; jj < jnum; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const Vec3 rij = xi - am::load_vec3(x[j]);
+      if (rij.squaredNorm() >= cutsq[itype][jtype]) continue;
+      // each pair is seen twice over all ranks with newton off and a ghost j
+      const double w = (newton_pair || j < nlocal) ? 2.0 : 1.0;
+      ncut += w;
+
+      // eq. 10-11, the pair average of sec. 2.1, truncated at |G r| = eta_cut
+      const am::KernelSide si = am::kernel_side(kp, Gi, detG[i], rij);
+      const am::KernelSide sj = am::kernel_side(kp, am::load_mat9(gmat[j]), detG[j], rij);
+      if (si.W == 0.0 && sj.W == 0.0) continue;
+      nkernel += w;
+      const Vec3 g = am::kernel_pair(si, sj).gradW;    // grad_i W_ij = -grad_j W_ji
+
+      // velocities: the full-step estimate vest of fix asph (as the SPH package)
+      const Vec3 vij = vi - am::load_vec3(vest[j]);
+      const double mj = mass[jtype], rhoj = rho[j];
+      // eq. 12 (Pi >= 0 on approach) and A_ij = sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I
+      // (eq. 2 with the erratum -Pi_ij; A_ij = A_ji)
+      const double Pi =
+          am::visc_Pi_pair(vp, vij, rij, si.eta, sj.eta, csound[i], csound[j], rhoi, rhoj);
+      const Mat3 A = am::pair_tensor(sri, am::load_sym6(sr[j]), Pi);
+
+      ai += am::pair_accel(mj, A, g);
+      drhoi += am::pair_drho(mj, vij, g);    // eq. 1, sign erratum
+      dui += am::pair_du(mj, vij, A, g);     // eq. 3, Pi sign erratum
+      Li += am::pair_velgrad(mj, rhoj, vij, g);
+
+      if (newton_pair || j < nlocal) {
+        // j side: grad_j W_ji = -g, v_ji = -v_ij (see asph_math.h, "pair rates")
+        const Vec3 fj = -mj * am::pair_accel(mi, A, g);
+        for (int a = 0; a < 3; ++a) f[j][a] += fj(a);
+        drho[j] += am::pair_drho(mi, vij, g);
+        du[j] += am::pair_du(mi, vij, A, g);
+        add9(L[j], am::pair_velgrad(mi, rhoi, vij, g));
+      }
+      if (evflag) {
+        const Vec3 fij = (mi * mj) * (A * g);
+        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fij(0), fij(1), fij(2), rij(0), rij(1),
+                     rij(2));
+      }
+    }
+    // force = m a (init_style insists on units where ftm2v = 1)
+    for (int a = 0; a < 3; ++a) f[i][a] += mi * ai(a);
+    drho[i] += drhoi;
+    du[i] += dui;
+    add9(L[i], Li);
+  }
+  npairs_cut = ncut;
+  npairs_kernel = nkernel;
+
+  if (newton_pair) asphtribo::compat::reverse_comm_pair(comm, this);
+
+  // owned atoms: dS/dt (eq. 14, Jaumann rate) and dG/dt (eq. 4-6) from the complete L
+  for (int i = 0; i < nlocal; ++i) {
+    if (!typeflag[type[i]]) {
+      for (int k = 0; k < 6; ++k) dS[i][k] = 0.0;
+      for (int k = 0; k < 9; ++k) dG[i][k] = 0.0;
+      continue;
+    }
+    const Mat3 Li = am::load_mat9(L[i]);
+    am::store_sym6(am::jaumann_dSdt(am::load_sym6(smat[i]), Li, par.shear), dS[i]);
+    am::store_mat9(am::dGdt(am::load_mat9(gmat[i]), Li), dG[i]);
+  }
+
+  if (vflag_fdotr) virial_fdotr_compute();
+
+  if (diagnose) {
+    report(semi_axis.data());
+    diagnose = 0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   setup checks of the owned atoms; semi_axis[t] = largest kernel semi-axis
+   eta_cut / lambda_min(G) of type t over all ranks
+------------------------------------------------------------------------- */
+
+void PairASPH::check_atoms(double *semi_axis)
+{
+  const int ntypes = atom->ntypes;
+  std::vector<double> local(ntypes + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const int t = atom->type[i];
+    if (!typeflag[t]) continue;
+    const double *g = atom->smd_data_9[i];
+    const double rho = atom->rho[i];
+    if (!(rho > 0.0) || !std::isfinite(rho))
+      error->one(FLERR, "pair_style asph: atom {} has rho = {} (must be > 0)", atom->tag[i], rho);
+    if (asphtribo::layout::is_unset_G(g))
+      error->one(FLERR,
+                 "pair_style asph: atom {} has no kernel tensor G (all zero); set it with "
+                 "asph_shape, the data file or the Python module",
+                 atom->tag[i]);
+    const char *why = asphtribo::layout::check_G(g);
+    if (why)
+      error->one(FLERR, "pair_style asph: atom {} has G = ({}), which {}", atom->tag[i],
+                 asphtribo::layout::format_G(g), why);
+    local[t] = std::fmax(local[t], am::cutoff_semi_axis(am::load_mat9(g), par.eta_cut));
+  }
+  MPI_Allreduce(local.data(), semi_axis, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+}
+
+void PairASPH::report(const double *semi_axis)
+{
+  double counts[3] = {npairs_cut, npairs_kernel, 0.0}, all[3];
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (typeflag[atom->type[i]]) counts[2] += 1.0;
+  MPI_Allreduce(counts, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  if (comm->me != 0) return;
+
+  const int ntypes = atom->ntypes;
+  double smax = 0.0;
+  for (int t = 1; t <= ntypes; ++t) smax = std::fmax(smax, semi_axis[t]);
+  const double n = all[2] > 0.0 ? all[2] : 1.0;
+  utils::logmesg(lmp,
+                 "pair_style asph: largest kernel semi-axis eta_cut/lambda_min(G) = {:.6g} "
+                 "(eta_cut = {:.6g}); mean neighbours per atom: {:.1f} within the pair cutoff, "
+                 "{:.1f} inside a kernel ellipsoid\n",
+                 smax, par.eta_cut, all[0] / n, all[1] / n);
+  for (int i = 1; i <= ntypes; ++i)
+    for (int j = i; j <= ntypes; ++j) {
+      if (!setflag[i][j]) continue;
+      const double need = std::fmax(semi_axis[i], semi_axis[j]);
+      if (cut[i][j] < need)
+        error->warning(FLERR,
+                       "pair_style asph: pair_coeff {} {} cutoff {} is smaller than the largest "
+                       "kernel semi-axis {:.6g}: the kernel ellipsoid is truncated",
+                       i, j, cut[i][j], need);
+    }
+}
+
+/* ----------------------------------------------------------------------
+   pair_style asph keyword value ... ; the material file first, so that
+   keywords on the line override its entries
+------------------------------------------------------------------------- */
+
+void PairASPH::settings(int narg, char **arg)
+{
+  par = pp::DEFAULTS;
+  int seen[pp::NPARAM] = {0};
+  int nfile = 0;
+  for (int i = 0; i < narg; i += 2) {
+    const std::string key = arg[i];
+    if (key != "file" && pp::param_index(key) < 0)
+      error->all(FLERR,
+                 "pair_style asph: unknown keyword '{}' (known: alpha_W h_cr alpha_Pi beta_Pi "
+                 "eps shear eta_cut file)",
+                 key);
+    if (i + 1 >= narg) error->all(FLERR, "pair_style asph: keyword {} needs a value", key);
+    if (key == "file") {
+      if (nfile++) error->all(FLERR, "pair_style asph: keyword file given twice");
+      read_material(arg[i + 1], seen);
+    }
+  }
+  for (int i = 0; i < narg; i += 2)
+    if (strcmp(arg[i], "file") != 0) set_param(arg[i], arg[i + 1], "pair_style asph");
+
+  if (par.shear < 0.0)
+    error->all(FLERR, "pair_style asph: the shear modulus is not set (keyword shear, or file)");
+  if (par.eta_cut < 0.0) par.eta_cut = am::default_eta_cut(par.alpha_W);
+}
+
+void PairASPH::set_param(const std::string &key, const std::string &value, const std::string &where)
+{
+  const int k = pp::param_index(key);
+  double v = 0.0;
+  const std::string why = pp::check_value(k, value, v);
+  if (!why.empty()) error->all(FLERR, "{}: {} = '{}' {}", where, key, value, why);
+  par.*(pp::param_specs[k].member) = v;
+}
+
+/* ----------------------------------------------------------------------
+   material file: LAMMPS potential-file layout, "key value" lines; the UNITS
+   tag of the first line must match the units command
+------------------------------------------------------------------------- */
+
+void PairASPH::read_material(const std::string &file, int *seen)
+{
+  if (comm->me == 0) {
+    const std::string path = utils::get_potential_file_path(file);
+    if (path.empty())
+      error->one(FLERR, "pair_style asph: cannot open material file {}: {}", file,
+                 utils::getsyserror());
+    if (utils::get_potential_units(path, "asph material").empty())
+      error->one(FLERR, "pair_style asph: material file {} has no UNITS: tag in its first line",
+                 file);
+    // checks the UNITS tag against the units command (error if they differ)
+    PotentialFileReader reader(lmp, file, "pair_style asph material");
+    char *line;
+    int nline = 0;
+    try {
+      while ((line = reader.next_line())) {
+        ++nline;
+        ValueTokenizer values(line);
+        const std::string key = values.next_string();
+        if (!values.has_next())
+          error->one(FLERR, "pair_style asph: material file {}: entry {} has no value", file, key);
+        const std::string value = values.next_string();
+        if (values.has_next())
+          error->one(FLERR, "pair_style asph: material file {}: entry {} has more than one value",
+                     file, key);
+        if (pp::is_info_key(key)) continue;
+        const int k = pp::param_index(key);
+        if (k < 0)
+          error->one(FLERR, "pair_style asph: material file {}: unknown entry '{}'", file, key);
+        if (seen[k])
+          error->one(FLERR, "pair_style asph: material file {}: {} given twice", file, key);
+        double v = 0.0;
+        const std::string why = pp::check_value(k, value, v);
+        if (!why.empty())
+          error->one(FLERR, "pair_style asph: material file {}: {} = '{}' {}", file, key, value,
+                     why);
+        par.*(pp::param_specs[k].member) = v;
+        seen[k] = 1;
+      }
+    } catch (TokenizerException &e) {
+      error->one(FLERR, "pair_style asph: material file {}: {}", file, e.what());
+    }
+    for (int k = 0; k < pp::NPARAM; ++k)
+      if (pp::param_specs[k].required_in_file && !seen[k])
+        error->one(FLERR, "pair_style asph: material file {} lacks the entry {}", file,
+                   pp::param_specs[k].name);
+    utils::logmesg(lmp, "pair_style asph: {} material entries from {}\n", nline, file);
+  }
+  MPI_Bcast(&par, sizeof(Params), MPI_BYTE, 0, world);
+  MPI_Bcast(seen, pp::NPARAM, MPI_INT, 0, world);
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J cutoff
+------------------------------------------------------------------------- */
+
+void PairASPH::coeff(int narg, char **arg)
+{
+  if (narg != 3)
+    error->all(FLERR, "pair_coeff for pair_style asph: expected 'I J cutoff', got {} argument(s)",
+               narg);
+  if (!allocated) allocate();
+
+  int ilo, ihi, jlo, jhi;
+  for (int k = 0; k < 2; ++k)
+    if (!pp::parse_type_range(arg[k], atom->ntypes, k ? jlo : ilo, k ? jhi : ihi))
+      error->all(FLERR, "pair_coeff for pair_style asph: bad atom type (range) '{}' (types 1-{})",
+                 arg[k], atom->ntypes);
+  double cut_one = 0.0;
+  if (!pp::parse_number(arg[2], cut_one) || !(cut_one > 0.0) || !std::isfinite(cut_one))
+    error->all(FLERR, "pair_coeff for pair_style asph: cutoff = '{}' must be a number > 0", arg[2]);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      cut[i][j] = cut_one;
+      setflag[i][j] = 1;
+      typeflag[i] = typeflag[j] = 1;
+      count++;
+    }
+  if (count == 0)
+    error->all(FLERR, "pair_coeff for pair_style asph: no type pair with I <= J in '{} {}'", arg[0],
+               arg[1]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairASPH::init_style()
+{
+  if (!utils::strmatch(atom->atom_style, "^asph$"))
+    error->all(FLERR, "pair_style asph requires atom_style asph (not {})", atom->atom_style);
+  if (!comm->ghost_velocity)
+    error->all(FLERR, "pair_style asph requires ghost velocities: use comm_modify vel yes");
+  if (domain->dimension != 3)
+    error->all(FLERR, "pair_style asph is 3-d only (the kernel normalisation of eq. 10)");
+  if (force->ftm2v != 1.0 || force->nktv2p != 1.0 || force->mvv2e != 1.0)
+    error->all(FLERR,
+               "pair_style asph needs units in which force = mass length/time^2 and pressure = "
+               "force/area (micro, nano, si, cgs, lj), not units {}",
+               update->unit_style);
+  asphtribo::compat::request_half_list(neighbor, this, instance_me);
+  diagnose = 1;
+}
+
+double PairASPH::init_one(int i, int j)
+{
+  if (!setflag[i][j])
+    error->all(FLERR,
+               "pair_style asph: no pair_coeff for atom types {} {} (asph does not mix "
+               "cutoffs; under pair_style hybrid/overlay give the pair to 'none' or 'zero' to "
+               "keep two bodies apart)",
+               i, j);
+  cut[j][i] = cut[i][j];
+  return cut[i][j];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairASPH::write_restart_settings(FILE *fp)
+{
+  fwrite(&par, sizeof(Params), 1, fp);
+}
+
+void PairASPH::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) utils::sfread(FLERR, &par, sizeof(Params), 1, fp, nullptr, error);
+  MPI_Bcast(&par, sizeof(Params), MPI_BYTE, 0, world);
+}
+
+void PairASPH::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) fwrite(&cut[i][j], sizeof(double), 1, fp);
+    }
+}
+
+void PairASPH::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const bool me0 = comm->me == 0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (!setflag[i][j]) continue;
+      if (me0) utils::sfread(FLERR, &cut[i][j], sizeof(double), 1, fp, nullptr, error);
+      MPI_Bcast(&cut[i][j], 1, MPI_DOUBLE, 0, world);
+      typeflag[i] = typeflag[j] = 1;
+    }
+}
+
+/* ----------------------------------------------------------------------
+   reverse communication of the ghosts' share of L (newton_pair on)
+------------------------------------------------------------------------- */
+
+int PairASPH::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++)
+    for (int k = 0; k < 9; k++) buf[m++] = L[i][k];
+  return m;
+}
+
+void PairASPH::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 9; k++) L[list[i]][k] += buf[m++];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void *PairASPH::extract(const char *name, int &dim)
+{
+  dim = 0;
+  for (int k = 0; k < pp::NPARAM; ++k)
+    if (strcmp(name, pp::param_specs[k].name) == 0)
+      return (void *) &(par.*(pp::param_specs[k].member));
+  if (strcmp(name, "cut") == 0) {
+    dim = 2;
+    return (void *) cut;
+  }
+  return nullptr;
+}
+
+double PairASPH::memory_usage()
+{
+  return (double) nmax * (9 + 6 + 9 + 6 + 2) * sizeof(double);
+}

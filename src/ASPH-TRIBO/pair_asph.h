@@ -1,0 +1,77 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   ASPH-TRIBO: pair style asph, the adaptive SPH solid of model.md 2-6.
+
+   One pass over a half neighbour list gives the forces (eq. 2), drho/dt
+   (eq. 1), du/dt (eq. 3) and the velocity gradient L (eq. 5, 15); after L is
+   reverse-communicated, the owned atoms get dS/dt (eq. 14, Jaumann) and
+   dG/dt (eq. 4-6). fix asph integrates them.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(asph,PairASPH);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_ASPH_H
+#define LMP_PAIR_ASPH_H
+
+#include "asph_pair_math.h"
+#include "pair.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+class PairASPH : public Pair {
+ public:
+  using Params = asphtribo::params::Params;    // the keywords, see asph_pair_math.h
+
+  PairASPH(class LAMMPS *);
+  ~PairASPH() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  void *extract(const char *, int &) override;
+  double memory_usage() override;
+
+  // For fix asph: per-atom rates of the owned atoms, valid after compute().
+  double **velgrad() const { return L; }    // 9, row-major L^ab = dv^a/dx^b
+  double **dSdt() const { return dS; }      // 6, Voigt
+  double **dGdt() const { return dG; }      // 9, row-major
+  const Params &params() const { return par; }
+  // 1 if atom type t appears in a pair_coeff of this instance
+  int has_type(int t) const { return typeflag ? typeflag[t] : 0; }
+
+ protected:
+  Params par;
+  double **cut;
+  int *typeflag;
+
+  int nmax;
+  double **L, **dS, **dG;    // per-atom rates (owned + ghost for L)
+  double *detG, *csound;     // per-atom tables of the current step
+  double **sr;               // sigma/rho^2, Voigt
+  int diagnose;              // report on the first compute() after init
+  double npairs_cut, npairs_kernel;
+
+  void allocate();
+  void grow_peratom();
+  void check_atoms(double *semi_axis);
+  void report(const double *semi_axis);
+  void read_material(const std::string &file, int *seen);
+  void set_param(const std::string &key, const std::string &value, const std::string &where);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

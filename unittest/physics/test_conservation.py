@@ -1,0 +1,120 @@
+"""Conservation laws of pair_style asph + fix asph (model.md 3-4):
+linear momentum to round-off, total energy E = sum m (v^2/2 + u) with an error
+of the integrator only (shrinking like dt^2), and an artificial viscosity that
+turns kinetic into internal energy (the Pi sign erratum of eq. 2-3)."""
+
+import numpy as np
+
+from asph_testutil import new_lammps
+
+MASS = 1.061      # pg; spacing 1 um, so rho = MASS
+FIX = "int"
+
+
+def block(n=(6, 6, 6), g=0.8, pair="shear 100", u0=10.0, vamp=0.5, seed=1, perturb=0.0,
+          extra=""):
+    """A simple-cubic block with G = g I (optionally perturbed per atom, rotated and
+    anisotropic), rho = MASS, u = u0, random velocities of rms vamp."""
+    lmp = new_lammps()
+    lmp.commands_string(f"""units micro
+atom_style asph
+atom_modify map array
+boundary s s s
+comm_modify vel yes
+lattice sc 1.0
+region box block 0 {n[0]} 0 {n[1]} 0 {n[2]}
+create_box 1 box
+create_atoms 1 box
+mass 1 {MASS}
+pair_style asph {pair}
+pair_coeff 1 1 {3.5 / (g * (1 - 3 * perturb))}
+fix {FIX} all asph
+{extra}""")
+    rng = np.random.default_rng(seed)
+    nl = lmp.extract_global("nlocal")
+    G = np.tile(g * np.eye(3), (nl, 1, 1))
+    if perturb:
+        for k in range(nl):
+            a = rng.normal(0, perturb, (3, 3))
+            G[k] += g * 0.5 * (a + a.T)
+    lmp.numpy.extract_atom("smd_data_9")[:] = G.reshape(nl, 9)
+    lmp.numpy.extract_atom("rho")[:] = MASS
+    lmp.numpy.extract_atom("esph")[:] = u0
+    lmp.numpy.extract_atom("v")[:] = rng.normal(0.0, vamp, (nl, 3))
+    return lmp
+
+
+def momentum(lmp):
+    return MASS * np.array(lmp.numpy.extract_atom("v")).sum(0)
+
+
+def energies(lmp):
+    """(internal, kinetic, total) from fix asph's vector, checked against numpy."""
+    e = [lmp.extract_fix(FIX, 0, 1, k) for k in range(3)]
+    v = np.array(lmp.numpy.extract_atom("v"))
+    u = np.array(lmp.numpy.extract_atom("esph"))
+    assert np.isclose(e[0], MASS * u.sum(), rtol=1e-12)
+    assert np.isclose(e[1], 0.5 * MASS * (v * v).sum(), rtol=1e-12)
+    return e
+
+
+# Catches: pair forces that are not equal and opposite (a wrong j-side sign or
+# factor, e.g. m_i m_j A g on i but m_j^2 A g on j; a j side skipped or counted twice
+# with newton on/off). Per-atom different G, so that every pair term differs.
+# (Which gradient is used, one-sided or averaged, test_pair_reference.py checks.)
+def test_momentum_conserved():
+    lmp = block(perturb=0.1, extra="timestep 0.01")
+    lmp.command("run 0")
+    p0 = momentum(lmp)
+    scale = MASS * np.abs(np.array(lmp.numpy.extract_atom("v"))).sum()
+    f = np.array(lmp.numpy.extract_atom("f"))
+    assert np.abs(f).max() > 1.0                      # there are forces to balance
+    lmp.command("run 50")
+    drift = np.abs(momentum(lmp) - p0).max() / scale
+    print(f"momentum drift after 50 steps: {drift:.3g} of sum |m v|")
+    assert drift < 1e-13
+    lmp.close()
+
+
+def energy_error(dt, T=0.4):
+    lmp = block(extra=f"timestep {dt}")
+    lmp.command("run 0")
+    E0 = energies(lmp)[2]
+    lmp.command(f"run {int(round(T / dt))}")
+    E1 = energies(lmp)[2]
+    lmp.close()
+    return abs(E1 - E0) / E0
+
+
+# Catches: an energy equation that does not match the momentum equation (e.g. the
+# Pi sign fixed in one and not the other, or du evaluated with other velocities than
+# the forces), which gives an error that does not shrink with dt; and an integrator
+# of first order (error ratio 2 instead of 4).
+def test_energy_error_shrinks_like_dt2():
+    e1, e2 = energy_error(0.01), energy_error(0.005)
+    print(f"|dE/E| at dt = 0.01: {e1:.3g}, at dt = 0.005: {e2:.3g}, ratio {e1 / e2:.3f}")
+    assert e1 < 1e-5
+    assert 3.3 < e1 / e2 < 5.0
+
+
+# Catches: the paper's "+Pi_ij" (anti-dissipative: kinetic energy would grow and u
+# fall below zero) and a viscous heating that does not balance the viscous work.
+# Two blocks approaching each other; no elasticity, no pressure at the start (u = 0),
+# so the viscosity alone acts until heating makes u > 0.
+def test_viscosity_turns_kinetic_into_internal_energy():
+    lmp = block(n=(6, 6, 7), pair="shear 0", u0=0.0, vamp=0.0, extra="timestep 0.002")
+    x = np.array(lmp.numpy.extract_atom("x"))
+    v = lmp.numpy.extract_atom("v")
+    upper = x[:, 2] > 3.0
+    v[:, 2] = np.where(upper, -1.0, 1.0)    # approach at 2 um/us
+    lmp.command("run 0")
+    U0, K0, E0 = energies(lmp)
+    lmp.command("run 250")
+    U1, K1, E1 = energies(lmp)
+    u = np.array(lmp.numpy.extract_atom("esph"))
+    dK, dU = K1 - K0, U1 - U0
+    print(f"K {K0:.6g} -> {K1:.6g}, U {U0:.6g} -> {U1:.6g}, dK + dU = {dK + dU:.3g}")
+    assert dK < -0.05 * K0                       # dissipation happened
+    assert abs(dK + dU) < 1e-3 * abs(dK)         # ... into internal energy
+    assert u.min() >= 0.0
+    lmp.close()
