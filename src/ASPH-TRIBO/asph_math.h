@@ -202,6 +202,23 @@ inline double visc_Pi_pair(const ViscParams &q, const Vec3 &vij, const Vec3 &rij
                 visc_Pi_side(q, visc_mu(vij, eta_j, q.eps), cij, rhoj));
 }
 
+// ASPH-TRIBO erratum (doc/pair_asph.md, "Artificial viscosity"): with anisotropic G the
+// printed switch (v_ij.r_ij < 0) and mu_i (from v_ij.G_i r_ij) need not share the sign of
+// the viscous work, which goes with v_ij.grad_i W_ij; Pi_ij can then be < 0 on approach, or
+// > 0 while moving energy from u back to kinetic energy. This form switches on
+// v_ij.g > 0 (g = grad_i W_ij: approach in the kernel's own metric) and uses -|mu_i|, so
+// Pi_ij >= 0 and the viscous heating 1/2 m Pi_ij v_ij.g >= 0 for every pair. For isotropic
+// G (g antiparallel to r_ij) it equals the printed eq. 12.
+inline double visc_Pi_pair_dissipative(const ViscParams &q, const Vec3 &vij, const Vec3 &g,
+                                       const Vec3 &eta_i, const Vec3 &eta_j, double ci,
+                                       double cj, double rhoi, double rhoj)
+{
+  if (vij.dot(g) <= 0.0) return 0.0;
+  const double cij = 0.5 * (ci + cj);
+  return 0.5 * (visc_Pi_side(q, -std::fabs(visc_mu(vij, eta_i, q.eps)), cij, rhoi) +
+                visc_Pi_side(q, -std::fabs(visc_mu(vij, eta_j, q.eps)), cij, rhoj));
+}
+
 // ---------------------------------------------------------------- pair rates (eq. 1-3, 5, 15-16)
 //
 // With A_ij = sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I (symmetric, and the same for

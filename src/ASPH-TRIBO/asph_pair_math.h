@@ -83,10 +83,12 @@ namespace params {
     double eps;         // regulariser of mu_i, eq. 12
     double shear;       // shear modulus mu_s, eq. 14
     double eta_cut;     // kernel truncation |G r| < eta_cut
+    int visc;           // VISC_DISSIPATIVE or VISC_PAPER (keyword visc)
   };
+  enum { VISC_PAPER = 0, VISC_DISSIPATIVE = 1 };
 
   // defaults: the paper's values, eps of model.md 4; shear, eta_cut < 0: not set yet
-  constexpr Params DEFAULTS = {0.1, 1.4, 2.0, 5.0, 0.01, -1.0, -1.0};
+  constexpr Params DEFAULTS = {0.1, 1.4, 2.0, 5.0, 0.01, -1.0, -1.0, VISC_DISSIPATIVE};
 
   // one settable parameter: name, member, lower bound (strict or not), and
   // whether a material file must give it

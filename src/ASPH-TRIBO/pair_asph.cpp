@@ -179,10 +179,12 @@ void PairASPH::compute(int eflag, int vflag)
       // velocities: the full-step estimate vest of fix asph (as the SPH package)
       const Vec3 vij = vi - am::load_vec3(vest[j]);
       const double mj = mass[jtype], rhoj = rho[j];
-      // eq. 12 (Pi >= 0 on approach) and A_ij = sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I
+      // eq. 12, by default in the dissipative form (asph_math.h), and A_ij = sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I
       // (eq. 2 with the erratum -Pi_ij; A_ij = A_ji)
-      const double Pi =
-          am::visc_Pi_pair(vp, vij, rij, si.eta, sj.eta, csound[i], csound[j], rhoi, rhoj);
+      const double Pi = par.visc == pp::VISC_PAPER
+          ? am::visc_Pi_pair(vp, vij, rij, si.eta, sj.eta, csound[i], csound[j], rhoi, rhoj)
+          : am::visc_Pi_pair_dissipative(vp, vij, g, si.eta, sj.eta, csound[i], csound[j],
+                                         rhoi, rhoj);
       const Mat3 A = am::pair_tensor(sri, am::load_sym6(sr[j]), Pi);
 
       ai += am::pair_accel(mj, A, g);
@@ -306,10 +308,10 @@ void PairASPH::settings(int narg, char **arg)
   int nfile = 0;
   for (int i = 0; i < narg; i += 2) {
     const std::string key = arg[i];
-    if (key != "file" && pp::param_index(key) < 0)
+    if (key != "file" && key != "visc" && pp::param_index(key) < 0)
       error->all(FLERR,
                  "pair_style asph: unknown keyword '{}' (known: alpha_W h_cr alpha_Pi beta_Pi "
-                 "eps shear eta_cut file)",
+                 "eps shear eta_cut visc file)",
                  key);
     if (i + 1 >= narg) error->all(FLERR, "pair_style asph: keyword {} needs a value", key);
     if (key == "file") {
@@ -317,8 +319,19 @@ void PairASPH::settings(int narg, char **arg)
       read_material(arg[i + 1], seen);
     }
   }
-  for (int i = 0; i < narg; i += 2)
-    if (strcmp(arg[i], "file") != 0) set_param(arg[i], arg[i + 1], "pair_style asph");
+  for (int i = 0; i < narg; i += 2) {
+    if (strcmp(arg[i], "visc") == 0) {
+      const std::string form = arg[i + 1];
+      if (form == "dissipative")
+        par.visc = pp::VISC_DISSIPATIVE;
+      else if (form == "paper")
+        par.visc = pp::VISC_PAPER;
+      else
+        error->all(FLERR, "pair_style asph: visc = '{}' must be dissipative or paper", form);
+    } else if (strcmp(arg[i], "file") != 0) {
+      set_param(arg[i], arg[i + 1], "pair_style asph");
+    }
+  }
 
   if (par.shear < 0.0)
     error->all(FLERR, "pair_style asph: the shear modulus is not set (keyword shear, or file)");

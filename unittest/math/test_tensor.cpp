@@ -377,6 +377,53 @@ TEST(Viscosity, AnisotropicPositivePiCanDoPositiveWork)
   EXPECT_LT(du_pair, 0.0);
 }
 
+// The dissipative form (the package's default, asph_math.h): for random anisotropic G_i != G_j,
+// random r and v, Pi_ij >= 0 and the viscous heating of the pair, 1/2 m Pi v_ij.grad_i W_ij,
+// is never negative; on the two counter-examples above it heats. Catches a form that only
+// moves the switch (no -|mu|) or only takes -|mu| (old switch).
+TEST(Viscosity, DissipativeFormAlwaysHeats)
+{
+  const KernelParams k = kernel_params(0.1);
+  int active = 0;
+  for (int t = 0; t < 2000; ++t) {
+    const Mat3 Gi = shape_G(0.2, 0.2, 0.05, 360.0 * t / 2000, 37.0 * t, 11.0 * t);
+    const Mat3 Gj = shape_G(0.3, 0.15, 0.08, 13.0 * t, 360.0 * t / 2000, 7.0 * t);
+    const Vec3 r = 8.0 * Vec3::Random(), v = 50.0 * Vec3::Random();
+    const KernelSide si = kernel_side(k, Gi, Gi.determinant(), r);
+    const KernelSide sj = kernel_side(k, Gj, Gj.determinant(), r);
+    const Vec3 g = kernel_pair(si, sj).gradW;
+    const double Pi = visc_Pi_pair_dissipative(VISC, v, g, si.eta, sj.eta, 10.0, 20.0, 2.6, 2.7);
+    EXPECT_GE(Pi, 0.0);
+    EXPECT_GE(Pi * v.dot(g), 0.0);
+    if (Pi > 0.0) ++active;
+  }
+  EXPECT_GT(active, 500);    // not vacuous: about half the samples approach
+  const Mat3 G = Vec3(0.2, 0.2, 0.05).asDiagonal();
+  for (const Vec3 &v : {Vec3(1.0, 0.0, -2.0), Vec3(1.0, 0.0, -8.0)}) {
+    const Vec3 r(1.0, 0.0, 1.0);
+    const KernelSide s = kernel_side(k, G, G.determinant(), r);
+    const Vec3 g = kernel_pair(s, s).gradW;
+    const double Pi = visc_Pi_pair_dissipative(VISC, v, g, G * r, G * r, 100.0, 100.0, 2.648, 2.648);
+    EXPECT_GE(Pi * v.dot(g), 0.0);
+  }
+}
+
+// Isotropic G: the dissipative form equals the printed eq. 12 (with the -Pi erratum).
+TEST(Viscosity, DissipativeFormEqualsPaperForIsotropicG)
+{
+  const KernelParams k = kernel_params(0.1);
+  const Mat3 Gi = Mat3::Identity() / 5.0, Gj = Mat3::Identity() / 7.0;
+  for (int t = 0; t < 200; ++t) {
+    const Vec3 r = 10.0 * Vec3::Random(), v = 50.0 * Vec3::Random();
+    const KernelSide si = kernel_side(k, Gi, Gi.determinant(), r);
+    const KernelSide sj = kernel_side(k, Gj, Gj.determinant(), r);
+    const Vec3 g = kernel_pair(si, sj).gradW;
+    const double paper = visc_Pi_pair(VISC, v, r, si.eta, sj.eta, 10.0, 20.0, 2.6, 2.7);
+    const double diss = visc_Pi_pair_dissipative(VISC, v, g, si.eta, sj.eta, 10.0, 20.0, 2.6, 2.7);
+    EXPECT_NEAR(diss, paper, 1e-12 * (1.0 + std::fabs(paper)));
+  }
+}
+
 // ---------------------------------------------------------------- pair rates (eq. 1-3)
 
 namespace {

@@ -118,3 +118,41 @@ def test_viscosity_turns_kinetic_into_internal_energy():
     assert abs(dK + dU) < 1e-3 * abs(dK)         # ... into internal energy
     assert u.min() >= 0.0
     lmp.close()
+
+
+# Catches: the printed eq. 12 switch with anisotropic kernels, which can move energy from
+# u back into kinetic energy (asph_math.h, "dissipative form"); the default `visc
+# dissipative` must never do so. h_cr = 1 makes p = 0 and shear 0 removes elasticity, so
+# the viscosity is the only force: kinetic energy may only fall, step by step, and u only
+# rise. The kernels are rotated and anisotropic, with random relative velocities.
+def test_dissipative_viscosity_never_heats_kinetic_energy_with_anisotropic_G():
+    lmp = block(n=(5, 5, 5), g=0.8, pair="shear 0 h_cr 1.0", u0=0.0, vamp=1.0, seed=3,
+                extra="timestep 0.002")
+    nl = lmp.extract_global("nlocal")
+    T = rotation(10.0, 25.0, 60.0)
+    G = T.T @ np.diag([0.8, 0.8, 0.4]) @ T
+    lmp.numpy.extract_atom("smd_data_9")[:] = np.tile(G.ravel(), (nl, 1))
+    lmp.command("pair_coeff 1 1 9.0")
+    lmp.command("run 0")
+    K = [energies(lmp)[1]]
+    E0 = energies(lmp)[2]
+    for _ in range(40):
+        lmp.command("run 5 pre no post no")
+        K.append(energies(lmp)[1])
+    E1 = energies(lmp)[2]
+    dK = np.diff(K)
+    print(f"K {K[0]:.6g} -> {K[-1]:.6g}, largest step increase {dK.max():.3g}, dE {E1 - E0:.3g}")
+    assert K[-1] < 0.9 * K[0]                   # the viscosity acted
+    assert dK.max() <= 1e-9 * K[0]              # and never gave energy back
+    assert abs(E1 - E0) < 1e-3 * (K[0] - K[-1])
+    assert np.array(lmp.numpy.extract_atom("esph")).min() >= 0.0
+    lmp.close()
+
+
+def rotation(phi, psi, theta):
+    """T of eq. 9 with model.md 7's erratum, angles in degrees (T = Rx(theta) Ry(psi) Rz(phi))."""
+    f, p, t = np.radians([phi, psi, theta])
+    rz = np.array([[np.cos(f), np.sin(f), 0], [-np.sin(f), np.cos(f), 0], [0, 0, 1]])
+    ry = np.array([[np.cos(p), 0, -np.sin(p)], [0, 1, 0], [np.sin(p), 0, np.cos(p)]])
+    rx = np.array([[1, 0, 0], [0, np.cos(t), np.sin(t)], [0, -np.sin(t), np.cos(t)]])
+    return rx @ ry @ rz

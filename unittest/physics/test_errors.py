@@ -60,6 +60,10 @@ CASES = [
      r"pair_style asph: eta_cut = '0' must be > 0", None),
     ("unknown keyword", base() + "pair_style asph shear 1 foo 1",
      r"pair_style asph: unknown keyword 'foo'", None),
+    ("visc form", base() + "pair_style asph shear 1 visc strange",
+     r"pair_style asph: visc = 'strange' must be dissipative or paper", None),
+    ("visc no value", base() + "pair_style asph shear 1 visc",
+     r"pair_style asph: keyword visc needs a value", None),
     ("missing value", base() + "pair_style asph eps 0.1 shear",
      r"pair_style asph: keyword shear needs a value", None),
     ("no shear", base() + "pair_style asph alpha_W 0.1",
@@ -156,7 +160,7 @@ def test_error_count():
     """the list above covers every keyword of the three commands"""
     print(f"{len(CASES) + 1} error cases")
     text = " ".join(c[1] for c in CASES)
-    for key in ["alpha_W", "h_cr", "alpha_Pi", "beta_Pi", "eps", "shear", "eta_cut", "file",
+    for key in ["alpha_W", "h_cr", "alpha_Pi", "beta_Pi", "eps", "shear", "eta_cut", "file", "visc",
                 "cfl", "dtmax"]:
         assert key in text
     assert len(CASES) >= 40

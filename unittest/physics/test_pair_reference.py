@@ -28,7 +28,7 @@ def sym(S6):
     return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
 
 
-def reference(x, v, m, rho, u, G, S):
+def reference(x, v, m, rho, u, G, S, visc="dissipative"):
     n = len(x)
     norm = ALPHA_W ** 0.75 / (math.pi * math.gamma(0.75))
 
@@ -55,10 +55,15 @@ def reference(x, v, m, rho, u, G, S):
             g = 0.5 * (gi + gj)
             vij = v[i] - v[j]
             Pi = 0.0
-            if vij @ r < 0:
+            # eq. 12 as printed (switch on v.r, signed mu), or the package's default
+            # dissipative form (switch on v.grad W, -|mu|; doc/pair_asph.md)
+            approach = vij @ r < 0 if visc == "paper" else vij @ g > 0
+            if approach:
                 cij = 0.5 * (c[i] + c[j])
                 mu_i = vij @ eta_i / (eta_i @ eta_i + EPS ** 2)
                 mu_j = vij @ eta_j / (eta_j @ eta_j + EPS ** 2)
+                if visc != "paper":
+                    mu_i, mu_j = -abs(mu_i), -abs(mu_j)
                 Pi = 0.5 * ((-ALPHA_PI * cij * mu_i + BETA_PI * mu_i ** 2) / rho[i] +
                             (-ALPHA_PI * cij * mu_j + BETA_PI * mu_j ** 2) / rho[j])
             A = sig[i] / rho[i] ** 2 + sig[j] / rho[j] ** 2 - Pi * np.eye(3)
@@ -84,21 +89,21 @@ def reference(x, v, m, rho, u, G, S):
     return f, drho, du, L, np.array(dS), np.array(dG)
 
 
-def cluster(seed=3, n=7):
+def cluster(seed=3, n=7, lo=0.5, hi=1.0):
     rng = np.random.default_rng(seed)
     x = rng.uniform(0, 3.0, (n, 3))
     types = np.array([1 + k % 2 for k in range(n)])
     G = []
     for _ in range(n):
         Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
-        G.append(Q @ np.diag(rng.uniform(0.5, 1.0, 3)) @ Q.T)
+        G.append(Q @ np.diag(rng.uniform(lo, hi, 3)) @ Q.T)
     S = rng.normal(0, 3.0, (n, 6))
     S[:, :3] -= S[:, :3].mean(1, keepdims=True)
     return dict(x=x, types=types, v=rng.normal(0, 2.0, (n, 3)), rho=rng.uniform(1, 2, n),
                 u=rng.uniform(1, 5, n), G=np.array(G), S=S)
 
 
-def lammps_rates(c, newton):
+def lammps_rates(c, newton, visc="dissipative"):
     lmp = new_lammps()
     lmp.commands_string(f"""units micro
 atom_style asph
@@ -110,7 +115,7 @@ region box block -1 4 -1 4 -1 4
 create_box 2 box
 mass 1 {MASSES[1]}
 mass 2 {MASSES[2]}
-pair_style asph alpha_W {ALPHA_W} h_cr {H_CR} alpha_Pi {ALPHA_PI} beta_Pi {BETA_PI} eps {EPS} shear {SHEAR}
+pair_style asph alpha_W {ALPHA_W} h_cr {H_CR} alpha_Pi {ALPHA_PI} beta_Pi {BETA_PI} eps {EPS} shear {SHEAR} visc {visc}
 pair_coeff * * 12.0
 fix int all asph
 timestep 1e-8
@@ -135,14 +140,19 @@ timestep 1e-8
     return out
 
 
-@pytest.mark.parametrize("newton", ["on", "off"])
-def test_rates_match_model_equations(newton):
-    c = cluster()
+@pytest.mark.parametrize("newton,visc", [("on", "dissipative"), ("off", "dissipative"),
+                                         ("on", "paper"), ("off", "paper")])
+def test_rates_match_model_equations(newton, visc):
+    c = cluster(lo=0.2)    # anisotropic enough for the two viscosity forms to differ
     m = np.array([MASSES[t] for t in c["types"]])
-    f, drho, du, L, dS, dG = reference(c["x"], c["v"], m, c["rho"], c["u"], c["G"], c["S"])
+    f, drho, du, L, dS, dG = reference(c["x"], c["v"], m, c["rho"], c["u"], c["G"], c["S"], visc)
     assert np.any([np.dot(c["v"][i] - c["v"][j], c["x"][i] - c["x"][j]) < 0
                    for i in range(7) for j in range(7)])
-    got = lammps_rates(c, newton)
+    # the two viscosity forms differ on this cluster, so each comparison is a real one
+    other = reference(c["x"], c["v"], m, c["rho"], c["u"], c["G"], c["S"],
+                      "paper" if visc != "paper" else "dissipative")
+    assert np.abs(other[2] - du).max() > 1e-6 * np.abs(du).max()
+    got = lammps_rates(c, newton, visc)
     S6 = np.stack([dS[:, 0, 0], dS[:, 1, 1], dS[:, 2, 2], dS[:, 0, 1], dS[:, 0, 2],
                    dS[:, 1, 2]], axis=1)
     for name, ref, tol in [("f", f, 1e-12), ("drho", drho, 1e-12), ("du", du, 1e-12),
