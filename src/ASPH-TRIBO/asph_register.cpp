@@ -9,6 +9,10 @@
 #include "fix_asph.h"
 #include "pair_asph.h"
 #include "compute_asph_atom.h"
+#include "compute_tribo_friction.h"
+#include "fix_tribo_contact.h"
+#include "fix_tribo_damp.h"
+#include "fix_tribo_spring.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -50,6 +54,10 @@ const Style styles[] = {
     {"command", "asph_shape", "set ASPH kernel shape G (eq. 7-9)", &make1<ASPHShape>, nullptr},
     {"compute", "asph/atom", "per-atom G, S, rho, u, p, c, kernel semi-axes", nullptr,
      &make2<ComputeASPHAtom>},
+    {"fix", "tribo/spring", "PT springs and load (eq. 18)", nullptr, &make2<FixTriboSpring>},
+    {"fix", "tribo/damp", "dissipation to a velocity (eq. 17)", nullptr, &make2<FixTriboDamp>},
+    {"fix", "tribo/contact", "contact springs (eq. 19)", nullptr, &make2<FixTriboContact>},
+    {"compute", "tribo/friction", "mu (eq. 20-22)", nullptr, &make2<ComputeTriboFriction>},
 };
 
 bool present(LAMMPS *lmp, const Style &s)
