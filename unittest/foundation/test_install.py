@@ -45,6 +45,17 @@ def test_files_are_installed(prefix):
     assert os.path.isdir(os.path.join(prefix, "share", "doc", "asphtribo"))
     assert os.path.isfile(os.path.join(prefix, "share", "doc", "asphtribo", "README.md"))
     assert os.path.isdir(os.path.join(prefix, "share", "asphtribo", "potentials"))
+    for tool in ("asph-build", "asph-sweep", "asph-analyze", "asph-plot"):
+        assert os.access(os.path.join(prefix, "bin", tool), os.X_OK)
+    find(prefix, "builder.py")
+
+
+def test_installed_tool_runs(prefix, tmp_path):
+    env = clean_env()
+    env["PYTHONPATH"] = os.path.dirname(os.path.dirname(find(prefix, "builder.py")))
+    p = subprocess.run([os.path.join(prefix, "bin", "asph-build"), "--help"], capture_output=True,
+                       text=True, env=env, cwd=str(tmp_path))
+    assert p.returncode == 0 and "usage" in p.stdout.lower(), p.stdout + p.stderr
 
 
 def test_installed_lmp_asph_runs(prefix):

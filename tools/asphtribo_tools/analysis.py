@@ -1,0 +1,518 @@
+"""Analysis of friction runs: LAMMPS logs and CSV files in, numbers out.
+
+Reading
+    ``read_log(path)`` finds every thermo table of a LAMMPS log (a header line of
+    names followed by rows of as many numbers; WARNING lines inside a table are
+    skipped; a table ends at "Loop time" or any other line). ``load_series(path)``
+    gives one table as {column: numpy array}: from a log, by default the last run
+    together with the runs just before it that have the same columns (a run split
+    into pieces), the repeated first row of each continued run dropped; from a CSV
+    file (recognised by a comma in its first line), its numeric columns.
+
+Steady state
+    Sliding distance d = V (t - t0) (V in m/s = um/us, t in us; t0 = the first time
+    of the series unless given). The transient is the first ``skip_fraction``
+    (default 0.2) of the total sliding distance, or the first ``skip_distance`` um
+    when that is given; statistics are over the rest (the steady window).
+
+Stick and slip
+    From the friction-force series F(t) in the steady window. Turning points are
+    found with a reversal threshold h (a zigzag filter): a maximum is confirmed
+    once F has dropped by h below it, a minimum once F has risen by h above it, and
+    each turning point is the first sample at the extreme. Stick = a leg from a
+    confirmed minimum to the next maximum (F rising: the contact holds while the
+    springs load it); slip = a leg from a maximum to the next minimum (F dropping:
+    the contact gives way, usually fast). Only complete legs between confirmed
+    turning points count. Reported: the mean stick and slip durations, their ratio
+    (mean stick / mean slip), the number of each, the mean period (max to max).
+    An extreme at the first or last sample of the window is not a turning point
+    (its leg may be cut off).
+    h defaults to ``reversal_frac`` (0.2) of the robust range P95 - P5 of F in the
+    window; oscillations smaller than h are noise, not stick-slip. Durations are
+    resolved to the thermo output interval.
+
+Fits
+    ``linear_fit(x, y)``: least squares y = slope x + intercept, with r^2; the
+    intercept is the extrapolation to x = 0 (the paper's N_am -> 0).
+"""
+
+import csv
+import json
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+# Column names tried, in order, when the user names none (case-insensitive).
+DEFAULT_COLUMNS = {
+    "time": ["Time", "v_time", "v_t"],
+    "step": ["Step"],
+    "distance": ["v_distance", "v_dist", "distance"],
+    "ffri": ["F_fri", "v_F_fri", "v_ffri", "v_Ffri", "v_fric", "c_fric[1]",
+             "c_friction[1]", "c_tribo[1]"],
+    "fnor": ["F_nor", "v_F_nor", "v_fnor", "v_Fnor", "c_fric[2]", "c_friction[2]",
+             "c_tribo[2]"],
+    "mu": ["mu", "v_mu", "v_mu_cof", "mu_cof", "c_fric[3]", "c_friction[3]",
+           "c_tribo[3]"],
+}
+G_COLUMN_RE = re.compile(r"(?i)(?:^|[_\[])g_?([1-3])_?([1-3])\]?$")
+
+_NUM_RE = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(nan|inf)$", re.I)
+
+
+class AnalysisError(ValueError):
+    pass
+
+
+def _isnum(tok):
+    return bool(_NUM_RE.match(tok))
+
+
+# ---------------------------------------------------------------------------- reading
+
+def read_log(path):
+    """All thermo tables of a LAMMPS log: list of {'columns': [...], 'data': ndarray}."""
+    with open(path, errors="replace") as f:
+        lines = f.read().splitlines()
+    tables = []
+    i, n = 0, len(lines)
+    while i < n - 1:
+        head = lines[i].split()
+        nxt = lines[i + 1].split()
+        if (len(head) >= 1 and len(nxt) == len(head) and not any(_isnum(t) for t in head)
+                and all(_isnum(t) for t in nxt) and not lines[i].lstrip().startswith("#")):
+            rows = []
+            j = i + 1
+            while j < n:
+                tok = lines[j].split()
+                if len(tok) == len(head) and all(_isnum(t) for t in tok):
+                    rows.append([float(t) for t in tok])
+                elif lines[j].startswith("WARNING"):
+                    pass
+                else:
+                    break
+                j += 1
+            tables.append({"columns": head, "data": np.array(rows, dtype=float)})
+            i = j
+        else:
+            i += 1
+    return tables
+
+
+def result_lines(path):
+    """{name: value-string} from lines 'RESULT name value' in a log (last wins)."""
+    out = {}
+    with open(path, errors="replace") as f:
+        for line in f:
+            m = re.match(r"^RESULT\s+(\S+)\s*=?\s*(\S+)\s*$", line)
+            if m:
+                out[m.group(1)] = m.group(2)
+    return out
+
+
+def last_thermo_row(path):
+    """{column: value} of the last row of the last thermo table of a log ({} if none)."""
+    tables = [t for t in read_log(path) if len(t["data"])]
+    if not tables:
+        return {}
+    t = tables[-1]
+    return dict(zip(t["columns"], t["data"][-1].tolist()))
+
+
+def is_csv(path):
+    with open(path, errors="replace") as f:
+        first = f.readline()
+    return "," in first
+
+
+def read_csv(path):
+    """(columns, rows as list of dicts of strings) of a CSV file."""
+    with open(path, newline="") as f:
+        r = csv.DictReader(f)
+        rows = [row for row in r]
+        return list(r.fieldnames or []), rows
+
+
+def _to_float(s):
+    try:
+        return float(s)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def load_series(path, run="last"):
+    """{column: ndarray} from a LAMMPS log or a CSV file.
+    run (logs only): 'last' (the last run and the runs just before it with the same
+    columns), 'all' (every table with the last table's columns), or an index (0-based,
+    negative from the end) of one thermo table."""
+    if is_csv(path):
+        cols, rows = read_csv(path)
+        return {c: np.array([_to_float(r.get(c)) for r in rows]) for c in cols}
+    tables = [t for t in read_log(path) if len(t["data"])]
+    if not tables:
+        raise AnalysisError("%s: no thermo output found" % path)
+    if run == "last" or run == "all":
+        cols = tables[-1]["columns"]
+        if run == "last":
+            sel = []
+            for t in reversed(tables):
+                if t["columns"] != cols:
+                    break
+                sel.insert(0, t)
+        else:
+            sel = [t for t in tables if t["columns"] == cols]
+    else:
+        try:
+            sel = [tables[int(run)]]
+        except (IndexError, ValueError):
+            raise AnalysisError("%s: run %r: the log has %d thermo tables" %
+                                (path, run, len(tables)))
+        cols = sel[0]["columns"]
+    data = [sel[0]["data"]]
+    for t in sel[1:]:
+        d = t["data"]
+        # a continued run repeats the previous run's last step as its first row
+        if "Step" in cols and len(data[-1]) and len(d):
+            k = cols.index("Step")
+            if d[0, k] == data[-1][-1, k]:
+                d = d[1:]
+        data.append(d)
+    arr = np.concatenate(data)
+    return {c: arr[:, i] for i, c in enumerate(cols)}
+
+
+def find_column(series, name, kind):
+    """The column called `name` (case-insensitive), or the first of DEFAULT_COLUMNS[kind]
+    present; None if neither."""
+    lower = {c.lower(): c for c in series}
+    if name:
+        c = lower.get(name.lower())
+        if c is None:
+            raise AnalysisError("no column %r (columns: %s)" % (name, ", ".join(series)))
+        return c
+    for cand in DEFAULT_COLUMNS.get(kind, []):
+        if cand.lower() in lower:
+            return lower[cand.lower()]
+    return None
+
+
+# ---------------------------------------------------------------------------- numbers
+
+def sliding_distance(t, V, t0=None):
+    t = np.asarray(t, dtype=float)
+    t0 = t[0] if t0 is None else float(t0)
+    return V * (t - t0)
+
+
+def steady_mask(d, skip_distance=None, skip_fraction=0.2):
+    """True in the steady window: d >= skip_distance, or d >= d0 + skip_fraction*(dmax-d0)."""
+    d = np.asarray(d, dtype=float)
+    if skip_distance is not None:
+        start = float(skip_distance)
+    else:
+        if not 0 <= skip_fraction < 1:
+            raise AnalysisError("skip_fraction %r: must be in [0, 1)" % (skip_fraction,))
+        start = d.min() + skip_fraction * (d.max() - d.min())
+    return d >= start - 1e-12 * max(1.0, abs(start)), start
+
+
+def stats(x):
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    if len(x) == 0:
+        return {"n": 0, "mean": math.nan, "min": math.nan, "max": math.nan,
+                "std": math.nan}
+    return {"n": int(len(x)), "mean": float(x.mean()), "min": float(x.min()),
+            "max": float(x.max()), "std": float(x.std())}
+
+
+def turning_points(f, h):
+    """Alternating extrema of f confirmed by a reversal of at least h (zigzag).
+    Returns a list of (index, +1 for a maximum / -1 for a minimum)."""
+    f = np.asarray(f, dtype=float)
+    n = len(f)
+    if n < 2 or not h > 0:
+        return []
+    pts = []
+    imin = imax = 0
+    trend = 0
+    ext = 0
+    for i in range(1, n):
+        v = f[i]
+        if trend == 0:
+            if v > f[imax]:
+                imax = i
+            if v < f[imin]:
+                imin = i
+            if f[imax] - f[imin] >= h:
+                if imin < imax:
+                    pts.append((imin, -1))
+                    trend, ext = 1, imax
+                else:
+                    pts.append((imax, 1))
+                    trend, ext = -1, imin
+        elif trend == 1:
+            if v > f[ext]:
+                ext = i
+            elif f[ext] - v >= h:
+                pts.append((ext, 1))
+                trend, ext = -1, i
+        else:
+            if v < f[ext]:
+                ext = i
+            elif v - f[ext] >= h:
+                pts.append((ext, -1))
+                trend, ext = 1, i
+    return pts
+
+
+def stick_slip(t, f, reversal=None, reversal_frac=0.2):
+    """Stick (F rising) and slip (F dropping) durations from F(t); see the module doc."""
+    t = np.asarray(t, dtype=float)
+    f = np.asarray(f, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(f)
+    t, f = t[ok], f[ok]
+    if reversal is None:
+        if len(f) == 0:
+            h = math.nan
+        else:
+            p5, p95 = np.percentile(f, [5, 95])
+            h = reversal_frac * (p95 - p5)
+    else:
+        h = float(reversal)
+    pts = turning_points(f, h) if h > 0 else []
+    # an extreme at the window's edge may be a cut-off leg, not a turning point
+    pts = [(i, k) for i, k in pts if 0 < i < len(f) - 1]
+    stick, slip, periods = [], [], []
+    for (i, ki), (j, kj) in zip(pts[:-1], pts[1:]):
+        (stick if ki == -1 else slip).append(t[j] - t[i])
+    maxima = [t[i] for i, k in pts if k == 1]
+    periods = np.diff(maxima).tolist() if len(maxima) > 1 else []
+    amp = [f[pts[k + 1][0]] - f[pts[k][0]] for k in range(len(pts) - 1)
+           if pts[k][1] == -1]
+    out = {"reversal": float(h), "n_stick": len(stick), "n_slip": len(slip),
+           "stick_time": float(np.mean(stick)) if stick else math.nan,
+           "slip_time": float(np.mean(slip)) if slip else math.nan,
+           "period": float(np.mean(periods)) if periods else math.nan,
+           "amplitude": float(np.mean(amp)) if amp else math.nan}
+    out["ratio"] = (out["stick_time"] / out["slip_time"]
+                    if stick and slip and out["slip_time"] > 0 else math.nan)
+    return out
+
+
+def friction_series(series, time=None, step=None, dt=None, ffri=None, fnor=None,
+                    mu=None, distance=None, V=50.0, t0=None):
+    """The arrays of one run: t, d (sliding distance), ffri, fnor, mu (None where the
+    series has no such column; mu = ffri/fnor when there is no mu column), and the
+    column names used."""
+    c_t = find_column(series, time, "time")
+    c_d = find_column(series, distance, "distance") if distance else None
+    if c_d is None and c_t is not None:
+        tt = series[c_t]
+    elif c_d is None:
+        c_s = find_column(series, step, "step")
+        if c_s is None or dt is None:
+            raise AnalysisError("no time: give a time column (--time), or a step column "
+                                "and --dt (columns: %s)" % ", ".join(series))
+        tt = series[c_s] * float(dt)
+    else:
+        tt = None
+    c_f = find_column(series, ffri, "ffri")
+    c_n = find_column(series, fnor, "fnor")
+    c_m = find_column(series, mu, "mu")
+    if c_m is None and (c_f is None or c_n is None):
+        raise AnalysisError("no friction coefficient: give --mu, or --ffri and --fnor "
+                            "(columns: %s)" % ", ".join(series))
+    d = series[c_d] if c_d is not None else sliding_distance(tt, V, t0)
+    if tt is None:
+        tt = (d - d[0]) / V
+    F = series[c_f] if c_f else None
+    N = series[c_n] if c_n else None
+    m = series[c_m] if c_m else F / N
+    return {"t": tt, "d": d, "ffri": F, "fnor": N, "mu": m,
+            "columns": {"time": c_t, "distance": c_d, "ffri": c_f, "fnor": c_n,
+                        "mu": c_m or "ffri/fnor"}}
+
+
+def friction_analysis(series, time=None, step=None, dt=None, ffri=None, fnor=None,
+                      mu=None, distance=None, V=50.0, t0=None, skip_distance=None,
+                      skip_fraction=0.2, reversal=None, reversal_frac=0.2):
+    """Steady-state statistics and stick/slip of one run. `series`: {column: array}
+    (load_series); column arguments name columns (None: DEFAULT_COLUMNS)."""
+    a = friction_series(series, time, step, dt, ffri, fnor, mu, distance, V, t0)
+    d, F, N, m = a["d"], a["ffri"], a["fnor"], a["mu"]
+    mask, start = steady_mask(d, skip_distance, skip_fraction)
+    out = {"columns": a["columns"], "V": V, "n_samples": int(len(d)),
+           "sliding_distance": float(np.nanmax(d) - np.nanmin(d)) if len(d) else 0.0,
+           "steady_from_distance": float(start), "n_steady": int(mask.sum()),
+           "mu": stats(m[mask])}
+    if F is not None:
+        out["ffri"] = stats(F[mask])
+        out["stick_slip"] = stick_slip(a["t"][mask], F[mask], reversal, reversal_frac)
+    if N is not None:
+        out["fnor"] = stats(N[mask])
+    return out
+
+
+def linear_fit(x, y):
+    """Least squares y = slope x + intercept: dict slope, intercept, r2, n."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    x, y = x[ok], y[ok]
+    if len(x) < 2 or np.ptp(x) == 0:
+        raise AnalysisError("a linear fit needs at least 2 points with different x "
+                            "(got %d)" % len(x))
+    A = np.column_stack([x, np.ones_like(x)])
+    (slope, icept), *_ = np.linalg.lstsq(A, y, rcond=None)
+    res = y - (slope * x + icept)
+    sst = float(((y - y.mean()) ** 2).sum())
+    r2 = 1.0 - float((res ** 2).sum()) / sst if sst > 0 else 1.0
+    return {"slope": float(slope), "intercept": float(icept), "r2": r2, "n": int(len(x)),
+            "x_min": float(x.min()), "x_max": float(x.max())}
+
+
+def sweep_points(path, x, y, status="ok", from_logs=False, **friction_kw):
+    """(x, y) arrays from a sweep CSV: rows with the given status (None: all); y is a
+    column, or with from_logs the steady mean mu computed from each row's `log`."""
+    cols, rows = read_csv(path)
+    for c in [x] + ([] if from_logs else [y]):
+        if c not in cols:
+            raise AnalysisError("%s: no column %r (columns: %s)" % (path, c,
+                                                                   ", ".join(cols)))
+    if status and "status" in cols:
+        rows = [r for r in rows if r["status"] == status]
+    xs = np.array([_to_float(r[x]) for r in rows])
+    if from_logs:
+        if "log" not in cols:
+            raise AnalysisError("%s: no 'log' column to read the runs from" % path)
+        base = os.path.dirname(os.path.abspath(path))
+        ys = []
+        for r in rows:
+            lp = r["log"] if os.path.isabs(r["log"]) else os.path.join(base, r["log"])
+            ys.append(friction_analysis(load_series(lp), **friction_kw)["mu"]["mean"])
+        ys = np.array(ys)
+    else:
+        ys = np.array([_to_float(r[y]) for r in rows])
+    return xs, ys
+
+
+# ---------------------------------------------------------------------------- CLI
+
+def _fmt(v):
+    return "nan" if v is None or (isinstance(v, float) and math.isnan(v)) else "%.6g" % v
+
+
+def _friction_args(p):
+    p.add_argument("--time", help="time column (default: Time)")
+    p.add_argument("--step", help="step column, with --dt when there is no time column")
+    p.add_argument("--dt", type=float, help="time step, us (time = step * dt)")
+    p.add_argument("--distance", help="sliding-distance column (instead of V * time)")
+    p.add_argument("--ffri", help="friction-force column (default: the first present of "
+                   + ", ".join(DEFAULT_COLUMNS["ffri"]) + ")")
+    p.add_argument("--fnor", help="normal-force column (default: "
+                   + ", ".join(DEFAULT_COLUMNS["fnor"]) + ")")
+    p.add_argument("--mu", help="friction-coefficient column (default: "
+                   + ", ".join(DEFAULT_COLUMNS["mu"]) + "; else ffri/fnor)")
+    p.add_argument("-V", "--velocity", type=float, default=50.0, dest="V",
+                   help="sliding speed, m/s = um/us (default 50)")
+    p.add_argument("--t0", type=float, help="time sliding starts, us (default: first row)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--skip-distance", type=float,
+                   help="transient: the first this many um of sliding")
+    g.add_argument("--skip-fraction", type=float, default=0.2,
+                   help="transient: this fraction of the sliding distance (default 0.2)")
+    g2 = p.add_mutually_exclusive_group()
+    g2.add_argument("--reversal", type=float,
+                    help="stick/slip reversal threshold h, force units")
+    g2.add_argument("--reversal-frac", type=float, default=0.2,
+                    help="h as a fraction of P95-P5 of F_fri in the window (default 0.2)")
+    p.add_argument("--run", default="last",
+                   help="log tables: last (default), all, or a table index")
+
+
+def _friction_kw(a):
+    return dict(time=a.time, step=a.step, dt=a.dt, ffri=a.ffri, fnor=a.fnor, mu=a.mu,
+                distance=a.distance, V=a.V, t0=a.t0, skip_distance=a.skip_distance,
+                skip_fraction=a.skip_fraction, reversal=a.reversal,
+                reversal_frac=a.reversal_frac)
+
+
+def main(argv=None):
+    import argparse
+
+    ap = argparse.ArgumentParser(
+        prog="asph-analyze",
+        description="Analyse friction runs: steady-state mu statistics and stick/slip "
+        "from a LAMMPS log or CSV ('friction'); linear fits of a sweep's results "
+        "against load, amplitude or wavelength ('fit').",
+        epilog="Examples:\n  asph-analyze friction log.lammps --mu v_mu --ffri v_ffri "
+        "--fnor v_fnor\n  asph-analyze friction run.csv --skip-distance 10\n"
+        "  asph-analyze fit load.csv --x load --y mu_mean\n"
+        "  asph-analyze fit amp.csv --x N_am --from-logs --mu v_mu\nSee doc/tools.md.",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("friction", help="mu mean/min/max in the steady window, stick/slip")
+    p.add_argument("file", help="LAMMPS log or CSV")
+    _friction_args(p)
+    p.add_argument("--json", action="store_true", help="print the results as JSON")
+    q = sub.add_parser("fit", help="linear fit y = slope x + intercept over a sweep CSV")
+    q.add_argument("file", help="sweep CSV (asph-sweep) or any CSV")
+    q.add_argument("--x", required=True, help="x column (e.g. load, N_am, N_wl)")
+    q.add_argument("--y", default="mu_mean", help="y column (default mu_mean)")
+    q.add_argument("--from-logs", action="store_true",
+                   help="y = steady mean mu computed from each row's log (column 'log')")
+    q.add_argument("--status", default="ok",
+                   help="use rows with this status (default ok; '' for all)")
+    q.add_argument("--at", type=float, nargs="*", default=[],
+                   help="also evaluate the fit at these x")
+    q.add_argument("--json", action="store_true", help="print the results as JSON")
+    _friction_args(q)
+    a = ap.parse_args(argv)
+    try:
+        if a.cmd == "friction":
+            r = friction_analysis(load_series(a.file, a.run), **_friction_kw(a))
+            if a.json:
+                print(json.dumps(r, indent=1))
+                return 0
+            m = r["mu"]
+            print("%s: %d samples, sliding distance %s um; steady window from %s um "
+                  "(%d samples)" % (a.file, r["n_samples"], _fmt(r["sliding_distance"]),
+                                    _fmt(r["steady_from_distance"]), r["n_steady"]))
+            print("mu (%s): mean %s  min %s  max %s  std %s" % (
+                r["columns"]["mu"], _fmt(m["mean"]), _fmt(m["min"]), _fmt(m["max"]),
+                _fmt(m["std"])))
+            for k in ("ffri", "fnor"):
+                if k in r:
+                    print("%s (%s): mean %s  min %s  max %s" % (
+                        k, r["columns"][k], _fmt(r[k]["mean"]), _fmt(r[k]["min"]),
+                        _fmt(r[k]["max"])))
+            if "stick_slip" in r:
+                s = r["stick_slip"]
+                print("stick-slip (h = %s): %d stick, %d slip; stick %s us, slip %s us, "
+                      "stick/slip %s; period %s us, amplitude %s" % (
+                          _fmt(s["reversal"]), s["n_stick"], s["n_slip"],
+                          _fmt(s["stick_time"]), _fmt(s["slip_time"]), _fmt(s["ratio"]),
+                          _fmt(s["period"]), _fmt(s["amplitude"])))
+        else:
+            kw = _friction_kw(a) if a.from_logs else {}
+            x, y = sweep_points(a.file, a.x, a.y, a.status or None, a.from_logs, **kw)
+            r = linear_fit(x, y)
+            r["x"], r["y"] = a.x, ("mu_mean(from logs)" if a.from_logs else a.y)
+            r["points"] = [[float(u), float(v)] for u, v in zip(x, y)]
+            r["at"] = {str(v): r["slope"] * v + r["intercept"] for v in a.at}
+            if a.json:
+                print(json.dumps(r, indent=1))
+                return 0
+            print("%s = %s * %s + %s   (r^2 = %s, %d points, %s in [%s, %s])" % (
+                r["y"], _fmt(r["slope"]), a.x, _fmt(r["intercept"]), _fmt(r["r2"]),
+                r["n"], a.x, _fmt(r["x_min"]), _fmt(r["x_max"])))
+            print("extrapolated to %s = 0: %s" % (a.x, _fmt(r["intercept"])))
+            for k, v in r["at"].items():
+                print("at %s = %s: %s" % (a.x, k, _fmt(v)))
+    except (AnalysisError, OSError) as e:
+        print("asph-analyze: error: %s" % e, file=sys.stderr)
+        return 2
+    return 0

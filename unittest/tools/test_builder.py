@@ -1,0 +1,265 @@
+"""asph-build: lattice, counts, types, gap and sinusoid of the built systems, and the
+data file read back by lmp_asph (counts per type, box, gap, x0 = x, rho, u)."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TOOLS = os.path.normpath(os.path.join(HERE, "..", "..", "tools"))
+if TOOLS not in sys.path:
+    sys.path.insert(0, TOOLS)
+
+from asphtribo_tools import builder as B  # noqa: E402
+
+PY = "/usr/bin/python3"
+LMP = os.environ.get("ASPHTRIBO_LMP_ASPH", "")
+C = 0.7373
+
+
+def min_image(d, L):
+    return d - L * np.round(d / L)
+
+
+def test_cell_holds_one_particle_of_the_right_density():
+    assert B.cell_volume() == pytest.approx(0.7374 * 0.7374 * 0.7373, rel=1e-12)
+    assert B.MASS / B.cell_volume() == pytest.approx(2.648, rel=1e-3)   # 2.6465
+    assert np.linalg.norm(B.L_B) == pytest.approx(0.8245, abs=1e-4)     # model.md 9 note
+    ang = math.degrees(math.acos(B.L_A @ B.L_B / 0.7374 / np.linalg.norm(B.L_B)))
+    assert ang == pytest.approx(116.57, abs=0.01)
+
+
+def test_smooth_counts_types_box_gap():
+    s = B.build(slider=(6, 4, 3), substrate=(10, 8, 4))
+    n_sub, n_sl = 10 * 8 * 4, 6 * 4 * 3
+    assert s.info["counts"]["substrate"] == n_sub and s.info["counts"]["slider"] == n_sl
+    assert [s.count(t) for t in range(1, 6)] == [10 * 8 * 2, 80, 80, 6 * 4 * 2, 24]
+    (xlo, xhi), (ylo, yhi), (zlo, zhi) = s.box
+    assert (xhi - xlo, yhi - ylo) == pytest.approx((10 * 0.7374, 8 * 0.7374), abs=1e-12)
+    assert np.all((s.x[:, 0] > xlo) & (s.x[:, 0] < xhi) & (s.x[:, 1] > ylo)
+                  & (s.x[:, 1] < yhi) & (s.x[:, 2] > zlo) & (s.x[:, 2] < zhi))
+    sub, sl = s.x[s.types <= 3], s.x[s.types >= 4]
+    assert sl[:, 2].min() - sub[:, 2].max() == pytest.approx(C, abs=1e-12)   # gap |l_c|
+    # layers: fixed = lowest, contact = top of the substrate / bottom of the slider
+    assert np.all(s.x[s.types == 3, 2] == sub[:, 2].min())
+    assert np.all(s.x[s.types == 2, 2] == sub[:, 2].max())
+    assert np.all(s.x[s.types == 5, 2] == sl[:, 2].min())
+    assert np.unique(np.round(sub[:, 2] / C, 9)).tolist() == [0, 1, 2, 3]
+    # every site is the first one plus integers of l_a, l_b, l_c (x modulo the box)
+    d = s.x - s.x[0]
+    j, k = d[:, 1] / B.L_B[1], d[:, 2] / B.L_C[2]
+    i = (d[:, 0] - j * B.L_B[0]) / B.L_A[0]
+    assert np.allclose([i, j, k], np.round([i, j, k]), atol=1e-9)
+    # nearest neighbours in the substrate plane: |l_a| in a row, |l_b| to the next row
+    lay = sub[np.isclose(sub[:, 2], 0)]
+    dx = min_image(lay[:, None, 0] - lay[None, :, 0], xhi - xlo)
+    dy = min_image(lay[:, None, 1] - lay[None, :, 1], yhi - ylo)
+    r = np.sqrt(dx ** 2 + dy ** 2)
+    r[r == 0] = np.inf
+    assert r.min() == pytest.approx(0.7374, abs=1e-9)
+    nn = np.sort(r, axis=1)[:, :6]
+    assert np.allclose(nn[:, :2], 0.7374)
+    assert np.allclose(nn[:, 2:6], np.linalg.norm(B.L_B), atol=1e-12)
+    # slider centred over the substrate, each slider column above a substrate column
+    assert np.mean(sl[:, 0]) == pytest.approx(np.mean(sub[:, 0]), abs=0.7374)
+    assert np.mean(sl[:, 1]) == pytest.approx(np.mean(sub[:, 1]), abs=0.7374)
+    top = {(round(x, 6), round(y, 6)) for x, y, _ in sub}
+    assert all((round(x, 6), round(y, 6)) in top for x, y, _ in sl)
+
+
+def test_paper_sizes_and_counts():
+    sl, su = B.size_from_um(B.PAPER_SLIDER_UM), B.size_from_um(B.PAPER_SUBSTRATE_UM)
+    assert (sl, su) == ((47, 30, 10), (108, 50, 10))
+    s = B.build(sl, su)
+    assert s.info["counts"]["slider"] == 14100 and s.info["counts"]["substrate"] == 54000
+    cmp = B.paper_comparison(s)
+    assert cmp["slider"]["paper"] == 9000 and cmp["substrate"]["paper"] == 40000
+    # the extents of what is built are the paper's sizes in y and z
+    x = s.x[s.types >= 4]
+    assert np.ptp(x[:, 1]) == pytest.approx(21.3839, abs=2e-3)
+    assert np.ptp(x[:, 2]) == pytest.approx(6.6356, abs=2e-3)
+    text = B.report(s, compare_paper=True)
+    assert "9000" in text and "40000" in text and "14100" in text
+
+
+def test_gap_option_and_bad_setups():
+    s = B.build((4, 4, 2), (6, 6, 3), gap=1.25)
+    assert s.x[s.types >= 4, 2].min() - s.x[s.types <= 3, 2].max() == pytest.approx(1.25)
+    with pytest.raises(B.BuildError, match="even"):
+        B.build((4, 4, 2), (6, 7, 3))
+    with pytest.raises(B.BuildError, match="larger than the substrate"):
+        B.build((8, 4, 2), (6, 6, 3))
+    with pytest.raises(B.BuildError, match="too thin"):
+        B.build((4, 4, 3), (6, 20, 4), n_am=3, n_wl=10)
+    with pytest.raises(B.BuildError, match="N_wl"):
+        B.build((4, 4, 3), (6, 20, 8), n_am=3)
+
+
+def _fit_sinusoid(y, z, lam):
+    A = np.column_stack([np.ones_like(y), np.sin(2 * np.pi * y / lam),
+                         np.cos(2 * np.pi * y / lam)])
+    c, *_ = np.linalg.lstsq(A, z, rcond=None)
+    return c, z - A @ c
+
+
+@pytest.mark.parametrize("n_am,n_wl", [(3, 10), (2, 20)])
+def test_sinusoidal_contact_amplitude_wavelength_and_contact_layers(n_am, n_wl):
+    nys = 40
+    s = B.build(slider=(6, 20, 5), substrate=(8, nys, 10), n_am=n_am, n_wl=n_wl)
+    lam, amp = n_wl * 0.7374, n_am * C
+    assert s.info["wavelength_um"] == pytest.approx(lam)
+    assert s.info["amplitude_um"] == pytest.approx(amp)
+    assert s.info["periodic_in_y"]
+    sub, sl = s.x[s.types <= 3], s.x[s.types >= 4]
+    ys = np.unique(np.round(sub[:, 1], 9))
+    assert len(ys) == nys
+    top = np.array([sub[np.isclose(sub[:, 1], y), 2].max() for y in ys])
+    # the cut rule: the top site of each column is the highest layer below z_s(y)
+    zs = (10 - 0.5) * C + amp * np.sin(2 * np.pi * ys / lam)
+    assert np.all(top < zs) and np.all(top >= zs - C - 1e-9)
+    # fitted profile: amplitude N_am |l_c| (to the layer quantisation), wavelength N_wl |l_b|
+    (c0, cs, cc), res = _fit_sinusoid(ys, top, lam)
+    assert math.hypot(cs, cc) == pytest.approx(amp, abs=0.3 * C)
+    assert abs(cc) < 0.12 * C                                   # phase: sin, from y = 0
+    assert np.sqrt(np.mean(res ** 2)) < 0.4 * C                  # quantisation only
+    spec = np.abs(np.fft.rfft(top - top.mean()))
+    assert np.argmax(spec) == nys // n_wl                        # cycles in the box
+    # conformal contact: in every slider column the lowest slider site is |l_c| above
+    # the substrate's top site
+    for y in np.unique(np.round(sl[:, 1], 9)):
+        zl = sl[np.isclose(sl[:, 1], y), 2].min()
+        zt = sub[np.isclose(sub[:, 1], y), 2].max()
+        assert zl - zt == pytest.approx(C, abs=1e-9)
+    # every particle within r_cut of the other body is in its body's contact layer
+    (xlo, xhi), (ylo, yhi), _ = s.box
+    dx = min_image(sub[:, None, 0] - sl[None, :, 0], xhi - xlo)
+    dy = min_image(sub[:, None, 1] - sl[None, :, 1], yhi - ylo)
+    dz = sub[:, None, 2] - sl[None, :, 2]
+    near = np.sqrt(dx ** 2 + dy ** 2 + dz ** 2) <= B.R_CUT + 1e-9
+    t_sub, t_sl = s.types[s.types <= 3], s.types[s.types >= 4]
+    assert near.any()
+    assert np.all(t_sub[near.any(axis=1)] == 2)
+    assert np.all(t_sl[near.any(axis=0)] == 5)
+    assert np.all(s.x[s.types == 3, 2] == 0.0)
+
+
+def test_rough_substrate_only_gives_a_flat_slider_on_the_crests():
+    s = B.build((6, 20, 4), (8, 40, 10), n_am=2, n_wl=20, rough="substrate")
+    sub, sl = s.x[s.types <= 3], s.x[s.types >= 4]
+    assert np.ptp(s.x[s.types == 5, 2]) == 0.0
+    assert sl[:, 2].min() - sub[:, 2].max() == pytest.approx(C)
+    assert s.count(4, 5) == 6 * 20 * 4
+
+
+def _build_cli(tmp, *args):
+    out = os.path.join(tmp, "sys.data")
+    p = subprocess.run([PY, os.path.join(TOOLS, "asph-build"), "-o", out,
+                        "--info", os.path.join(tmp, "info.json"), *args],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stdout + p.stderr
+    with open(os.path.join(tmp, "info.json")) as f:
+        return out, json.load(f), p.stdout
+
+
+def test_cli_help_and_error(tmp_path):
+    p = subprocess.run([PY, os.path.join(TOOLS, "asph-build"), "--help"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0 and "substrate fixed bottom layer" in p.stdout
+    p = subprocess.run([PY, os.path.join(TOOLS, "asph-build"), "-o",
+                        str(tmp_path / "x.data"), "--substrate", "6", "7", "3",
+                        "--slider", "2", "2", "2"], capture_output=True, text=True)
+    assert p.returncode == 2 and "must be even" in p.stderr
+
+
+def test_data_file_text(tmp_path):
+    out, info, text = _build_cli(str(tmp_path), "--slider", "3", "2", "2",
+                                 "--substrate", "4", "4", "2", "--u", "0.25")
+    lines = open(out).read().splitlines()
+    assert "44 atoms" in lines and "5 atom types" in lines
+    i = lines.index("Atoms # asph")
+    atoms = [l.split() for l in lines[i + 2:] if l.strip()]
+    assert len(atoms) == 44 and all(len(a) == 10 for a in atoms)
+    v = np.array(atoms, dtype=float)
+    assert np.all(v[:, 2] == 2.648) and np.all(v[:, 3] == 0.25)
+    assert np.array_equal(v[:, 4:7], v[:, 7:10])                 # x0 = x
+    assert max(len(l) for l in lines) < 255                      # LAMMPS' line limit
+    groups = open(os.path.join(str(tmp_path), "sys.groups")).read()
+    assert "group substrate_fixed   type 3" in groups and "group slider            type 4 5" \
+        in groups
+    assert "counts: substrate 32, slider 12" in text
+
+
+needs_lmp = pytest.mark.skipif(not (LMP and os.path.exists(LMP)),
+                               reason="ASPHTRIBO_LMP_ASPH (lmp_asph) not available")
+
+
+@needs_lmp
+@pytest.mark.parametrize("boundary", ["p p f", "p p s"])
+def test_lmp_asph_reads_the_data_file(tmp_path, boundary):
+    from asph_testutil import run_lmp
+    out, info, _ = _build_cli(str(tmp_path), "--slider", "8", "6", "3",
+                              "--substrate", "14", "12", "4", "--u", "0.5")
+    script = f"""units micro
+atom_style asph
+boundary {boundary}
+read_data {out}
+include {os.path.splitext(out)[0]}.groups
+variable ztop equal bound(substrate,zmax)
+variable zbot equal bound(slider,zmin)
+compute pr all property/atom rho u
+compute rs all reduce sum c_pr[1] c_pr[2]
+thermo_style custom step c_rs[1] c_rs[2]
+run 0
+"""
+    for g in ("substrate_bulk", "substrate_contact", "substrate_fixed", "slider_bulk",
+              "slider_contact"):
+        script += f'print "COUNT {g} $(count({g}))"\n'
+    script += 'print "BOX $(lx:%.10g) $(ly:%.10g) $(xlo) $(ylo)"\n'
+    script += 'print "GAP $(v_zbot-v_ztop:%.10g) RHOSUM $(c_rs[1]:%.10g) USUM $(c_rs[2]:%.10g)"\n'
+    p = run_lmp(script, cwd=str(tmp_path))
+    assert p.returncode == 0, p.out[-3000:]
+    got = {}
+    for line in p.stdout.splitlines():
+        w = line.split()
+        if w and w[0] in ("COUNT", "BOX", "GAP"):
+            got[w[0] + (w[1] if w[0] == "COUNT" else "")] = w[1:]
+    n_sub, n_sl = 14 * 12 * 4, 8 * 6 * 3
+    assert int(got["COUNTsubstrate_bulk"][1]) == 14 * 12 * 2
+    assert int(got["COUNTsubstrate_contact"][1]) == 14 * 12
+    assert int(got["COUNTsubstrate_fixed"][1]) == 14 * 12
+    assert int(got["COUNTslider_bulk"][1]) == 8 * 6 * 2
+    assert int(got["COUNTslider_contact"][1]) == 8 * 6
+    lx, ly, xlo, ylo = map(float, got["BOX"])
+    assert (lx, ly, xlo, ylo) == pytest.approx((14 * 0.7374, 12 * 0.7374, 0, 0), abs=1e-9)
+    assert float(got["GAP"][0]) == pytest.approx(C, abs=1e-9)
+    assert float(got["GAP"][2]) == pytest.approx(2.648 * (n_sub + n_sl), rel=1e-9)
+    assert float(got["GAP"][4]) == pytest.approx(0.5 * (n_sub + n_sl), rel=1e-9)
+
+
+@needs_lmp
+def test_x0_is_the_initial_position(tmp_path):
+    from asph_testutil import run_python
+    out, info, _ = _build_cli(str(tmp_path), "--slider", "6", "6", "3",
+                              "--substrate", "10", "10", "6", "--n-am", "2", "--n-wl", "5")
+    code = f"""
+import numpy as np, asphtribo
+lmp = asphtribo.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+lmp.commands_string('''units micro
+atom_style asph
+atom_modify map array
+boundary p p f
+read_data {out}''')
+n = lmp.extract_global("nlocal")
+x = lmp.numpy.extract_atom("x", nelem=n)
+x0 = lmp.numpy.extract_atom("x0", nelem=n)
+print("NATOMS", n, "MAXDIFF", float(np.abs(x - x0).max()))
+"""
+    p = run_python(code, cwd=str(tmp_path))
+    assert p.returncode == 0, p.out[-3000:]
+    w = [l.split() for l in p.stdout.splitlines() if l.startswith("NATOMS")][0]
+    assert int(w[1]) == info["counts"]["total"] and float(w[3]) == 0.0
