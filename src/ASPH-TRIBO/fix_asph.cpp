@@ -23,13 +23,16 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "group.h"
 #include "memory.h"
 #include "modify.h"
 #include "update.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -56,34 +59,46 @@ double positive(Error *error, const char *key, const char *value)
 /* ---------------------------------------------------------------------- */
 
 FixASPH::FixASPH(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), cfl(0.3), adaptive(0), dtmax(0.0), dt_cfl(INF), cfl_step(-1),
-    rate0(nullptr), vgrad(nullptr)
+    Fix(lmp, narg, arg), cfl(0.3), adaptive(0), dtmax(0.0), dt_cfl(INF), cfl_step(-1), cfl_tag(0),
+    fault_warn(0), dt_error(0), nfault(0), nfault_run(0), rate0(nullptr), vgrad(nullptr)
 {
   if (!utils::strmatch(atom->atom_style, "^asph$"))
     error->all(FLERR, "fix asph requires atom_style asph (not {})", atom->atom_style);
 
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (key != "cfl" && key != "dtmax")
-      error->all(FLERR, "fix asph: unknown keyword '{}' (known: cfl dtmax)", key);
+    if (key != "cfl" && key != "dtmax" && key != "faults" && key != "dtcheck")
+      error->all(FLERR, "fix asph: unknown keyword '{}' (known: cfl dtmax faults dtcheck)", key);
     if (iarg + 1 >= narg) error->all(FLERR, "fix asph: keyword {} needs a value", key);
+    const std::string value = arg[iarg + 1];
     if (key == "cfl") {
       cfl = positive(error, "cfl", arg[iarg + 1]);
       adaptive = 1;
-    } else {
+    } else if (key == "dtmax") {
       dtmax = positive(error, "dtmax", arg[iarg + 1]);
+    } else if (key == "faults") {
+      if (value != "error" && value != "warn")
+        error->all(FLERR, "fix asph: faults = '{}' must be error or warn", value);
+      fault_warn = (value == "warn");
+    } else {
+      if (value != "error" && value != "warn")
+        error->all(FLERR, "fix asph: dtcheck = '{}' must be error or warn", value);
+      dt_error = (value == "error");
     }
   }
   if (dtmax > 0.0 && !adaptive)
     error->all(FLERR, "fix asph: keyword dtmax needs keyword cfl (the adaptive time step)");
 
   time_integrate = 1;
+  for (int d = 0; d < 3; d++)
+    for (int s = 0; s < 2; s++) fixed_dim[d][s] = 0;
   scalar_flag = 1;    // CFL time step estimate
-  vector_flag = 1;    // internal, kinetic, total energy of the group
-  size_vector = 3;
+  vector_flag = 1;    // internal, kinetic, total energy of the group; faults
+  size_vector = 4;
   global_freq = 1;
   extscalar = 0;
-  extvector = 1;
+  extvector = -1;
+  extlist = new int[4]{1, 1, 1, 0};
   peratom_flag = 1;    // L
   size_peratom_cols = 9;
   peratom_freq = 1;
@@ -99,6 +114,7 @@ FixASPH::FixASPH(LAMMPS *lmp, int narg, char **arg) :
 FixASPH::~FixASPH()
 {
   atom->delete_callback(id, Atom::GROW);
+  delete[] extlist;
   memory->destroy(rate0);
   memory->destroy(vgrad);
 }
@@ -136,6 +152,36 @@ void FixASPH::init()
         owner[t] = p;
       }
 
+  if (group->count(igroup) == 0)
+    error->all(FLERR, "fix asph {}: group {} has no atoms", id, group->names[igroup]);
+
+  // an atom integrated by this fix and another one would be moved twice per step
+  for (int m = 0; m < modify->nfix; m++) {
+    Fix *other = modify->fix[m];
+    if (other == this || !other->time_integrate) continue;
+    tagint first = MAXTAGINT, all = MAXTAGINT;
+    bigint n = 0, nall = 0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((atom->mask[i] & groupbit) && (atom->mask[i] & other->groupbit)) {
+        n++;
+        first = std::min(first, atom->tag[i]);
+      }
+    MPI_Allreduce(&first, &all, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    MPI_Allreduce(&n, &nall, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    if (nall)
+      error->all(FLERR,
+                 "fix asph {}: {} atom(s) of group {} are also time integrated by fix {} ({}, "
+                 "group {}), the first has ID {}; the groups must not overlap",
+                 id, nall, group->names[igroup], other->id, other->style,
+                 group->names[other->igroup], all);
+  }
+
+  // fixed ('f') box sides, through which atoms are lost (orthogonal boxes)
+  for (int d = 0; d < 3; d++)
+    for (int s = 0; s < 2; s++)
+      fixed_dim[d][s] = !domain->triclinic && !domain->periodicity[d] && domain->boundary[d][s] == 1;
+  nfault_run = nfault;
+
   // the first rates of a run are those of the state itself: vest = v for all
   // atoms (the borders of Verlet::setup then carry it to the ghosts); atoms
   // outside every fix asph group keep this vest during the run
@@ -146,13 +192,33 @@ void FixASPH::init()
 
 void FixASPH::setup(int /*vflag*/)
 {
+  // the state and the forces the run starts from
+  // (states of all atoms first: a bad state makes the forces of its neighbours bad)
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) {
+      check_state(i, "start of run", false);
+      check_lost(i);
+    }
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) check_state(i, "start of run", true);
+
   copy_velgrad();
   dt_cfl = cfl_estimate(true);
   if (adaptive)
     end_of_step();
-  else if (update->dt > dt_cfl && comm->me == 0)
-    error->warning(FLERR, "fix asph: timestep {} is larger than the CFL estimate {:.6g}",
-                   update->dt, dt_cfl);
+  else if (update->dt > dt_cfl) {
+    if (dt_error)
+      error->all(FLERR,
+                 "fix asph: timestep {} at step {} is larger than the CFL estimate {:.6g} "
+                 "(C = {}, limited by atom {}; dtcheck error)",
+                 update->dt, update->ntimestep, dt_cfl, cfl, cfl_tag);
+    else if (comm->me == 0)
+      error->warning(FLERR,
+                     "fix asph: timestep {} is larger than the CFL estimate {:.6g} (C = {}, "
+                     "limited by atom {})",
+                     update->dt, dt_cfl, cfl, cfl_tag);
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -176,6 +242,7 @@ void FixASPH::initial_integrate(int /*vflag*/)
       v[i][k] += dtfm * f[i][k];
       x[i][k] += dt * v[i][k];
     }
+    check_lost(i);
 
     double *r = rate0[i];
     r[0] = drho[i];
@@ -189,7 +256,7 @@ void FixASPH::initial_integrate(int /*vflag*/)
     for (int k = 0; k < 6; k++) smat[i][k] += dt * r[IS + k];
     for (int k = 0; k < 9; k++) gmat[i][k] += dt * r[IG + k];
     pm::symmetrize9(gmat[i]);
-    check_state(i, "full-step estimate");
+    check_state(i, "full-step estimate", false);
   }
 }
 
@@ -219,27 +286,113 @@ void FixASPH::final_integrate()
       for (int k = 0; k < 9; k++) gmat[i][k] += h * (dG[k] - r[IG + k]);
     }
     pm::symmetrize9(gmat[i]);
-    check_state(i, "end of step");
+    check_state(i, "end of step", true);
   }
   copy_velgrad();
 }
 
 /* ----------------------------------------------------------------------
-   G must stay symmetric positive definite and rho positive
+   run-time faults of owned atom i: non-finite f (if `force`), x, v, rho, u, S,
+   G; rho <= 0; G not positive definite. A fast test of all of them first
+   (0 * sum is NaN iff a term is Inf or NaN), the message only on a fault.
 ------------------------------------------------------------------------- */
 
-void FixASPH::check_state(int i, const char *when)
+namespace {
+std::string fmtn(const double *a, int n)
 {
-  const double *g = atom->smd_data_9[i];
-  if (!owner[atom->type[i]]) return;
-  if (!pm::is_spd9(g))
-    error->one(FLERR,
-               "fix asph: G of atom {} is not positive definite at step {} ({}): G = ({}); "
-               "the time step is too large",
-               atom->tag[i], update->ntimestep, when, asphtribo::layout::format_G(g));
-  if (!(atom->rho[i] > 0.0))
-    error->one(FLERR, "fix asph: rho of atom {} is {} at step {} ({}); the time step is too large",
-               atom->tag[i], atom->rho[i], update->ntimestep, when);
+  std::string out;
+  for (int k = 0; k < n; k++) out += (k ? " " : "") + fmt::format("{}", a[k]);
+  return out;
+}
+bool finite(const double *a, int n)
+{
+  for (int k = 0; k < n; k++)
+    if (!std::isfinite(a[k])) return false;
+  return true;
+}
+}    // namespace
+
+void FixASPH::check_state(int i, const char *when, bool force)
+{
+  const double *xi = atom->x[i], *vi = atom->v[i], *fi = atom->f[i];
+  const double *g = atom->smd_data_9[i], *sm = atom->smd_stress[i];
+  const double rho = atom->rho[i], u = atom->esph[i];
+  const bool asph = owner[atom->type[i]] != nullptr;
+
+  double sum = xi[0] + xi[1] + xi[2] + vi[0] + vi[1] + vi[2];
+  if (force) sum += fi[0] + fi[1] + fi[2];
+  if (asph) {
+    sum += u;
+    for (int k = 0; k < 6; k++) sum += sm[k];
+  }
+  const bool ok = (sum - sum == 0.0) && (!asph || (rho > 0.0 && std::isfinite(rho) && pm::is_spd9(g)));
+  if (ok) return;
+
+  const tagint id = atom->tag[i];
+  const bigint step = update->ntimestep;
+  auto bad = [&](const char *what, const double *a, int n) {
+    fault(fmt::format("fix asph: {} of atom {} is not finite at step {} ({}): {} = ({})", what, id,
+                      step, when, what, fmtn(a, n)));
+  };
+  // the state first (a bad state makes the forces of all its neighbours bad)
+  if (!finite(xi, 3)) return bad("x", xi, 3);
+  if (asph) {
+    if (!std::isfinite(rho)) return bad("rho", &rho, 1);
+    if (!std::isfinite(u)) return bad("u", &u, 1);
+    if (!finite(sm, 6)) return bad("S", sm, 6);
+    if (!finite(g, 9)) return bad("G", g, 9);
+    if (!pm::is_spd9(g))
+      return fault(fmt::format("fix asph: G of atom {} is not positive definite at step {} ({}): "
+                               "G = ({}); the time step is too large or the state was set so",
+                               id, step, when, asphtribo::layout::format_G(g)));
+    if (!(rho > 0.0))
+      return fault(fmt::format("fix asph: rho of atom {} is {} at step {} ({}); the time step is "
+                               "too large or the state was set so",
+                               id, rho, step, when));
+  }
+  if (force && !finite(fi, 3)) return bad("f", fi, 3);    // (v follows f)
+  if (!finite(vi, 3)) return bad("v", vi, 3);
+  // finite terms whose sum overflows
+  fault(fmt::format("fix asph: atom {} has values so large that they overflow at step {} ({}): "
+                    "x = ({}), v = ({}), f = ({}), u = {}, S = ({})",
+                    id, step, when, fmtn(xi, 3), fmtn(vi, 3), fmtn(fi, 3), u, fmtn(sm, 6)));
+}
+
+/* ----------------------------------------------------------------------
+   an atom outside a fixed ('f') side of the box is lost at the next
+   reneighbouring: a fault now, with the atom ID (LAMMPS' own check,
+   thermo_modify lost error, only counts atoms, at thermo output)
+------------------------------------------------------------------------- */
+
+void FixASPH::check_lost(int i)
+{
+  const double *xi = atom->x[i];
+  for (int d = 0; d < 3; d++) {
+    if ((fixed_dim[d][0] && xi[d] < domain->boxlo[d]) ||
+        (fixed_dim[d][1] && xi[d] >= domain->boxhi[d])) {
+      const char *dim = d == 0 ? "x" : d == 1 ? "y" : "z";
+      fault(fmt::format("fix asph: atom {} left the box through the fixed boundary {} at step {}: "
+                        "{} = {} outside [{}, {}) (it would be lost)",
+                        atom->tag[i], dim, update->ntimestep, dim, xi[d], domain->boxlo[d],
+                        domain->boxhi[d]));
+      return;
+    }
+  }
+}
+
+void FixASPH::fault(const std::string &msg)
+{
+  if (!fault_warn) error->one(FLERR, "{}; use fix asph keyword faults warn to go on", msg);
+  ++nfault;
+  error->warning(FLERR, msg);
+}
+
+void FixASPH::post_run()
+{
+  bigint mine = nfault - nfault_run, all = 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (all > 0 && comm->me == 0)
+    utils::logmesg(lmp, "WARNING: fix asph: {} fault(s) detected in this run (faults warn)\n", all);
 }
 
 void FixASPH::copy_velgrad()
@@ -286,6 +439,7 @@ double FixASPH::cfl_estimate(bool log)
   if (log && std::isfinite(best.value)) {
     double info[3] = {imin >= 0 ? (double) atom->tag[imin] : 0.0, hmin, cmin};
     MPI_Bcast(info, 3, MPI_DOUBLE, best.rank, world);
+    cfl_tag = (tagint) info[0];
     if (comm->me == 0)
       utils::logmesg(lmp,
                      "fix asph: CFL time step {:.6g} = C h_min/c_sig with C = {}, limited by "
@@ -323,9 +477,15 @@ double FixASPH::compute_scalar()
   return dt_cfl;
 }
 
-// 0: internal energy sum m u, 1: kinetic energy sum m v^2/2, 2: their sum (model.md 3)
+// 0: internal energy sum m u, 1: kinetic energy sum m v^2/2, 2: their sum (model.md 3),
+// 3: faults detected so far (faults warn)
 double FixASPH::compute_vector(int n)
 {
+  if (n == 3) {
+    bigint all = 0;
+    MPI_Allreduce(&nfault, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    return (double) all;
+  }
   double e[2] = {0.0, 0.0}, all[2];
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;

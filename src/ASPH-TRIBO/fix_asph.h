@@ -15,6 +15,7 @@ FixStyle(asph,FixASPH);
 
 #include "fix.h"
 
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -33,6 +34,7 @@ class FixASPH : public Fix {
   void end_of_step() override;
   double compute_scalar() override;
   double compute_vector(int) override;
+  void post_run() override;
 
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
@@ -46,13 +48,21 @@ class FixASPH : public Fix {
   double dtmax;       // upper bound of the adaptive step (0: none)
   double dt_cfl;      // last estimate
   bigint cfl_step;    // step of that estimate
+  tagint cfl_tag;     // atom that limits it (logged estimates only)
+  int fault_warn;     // faults warn: warn and count instead of an error
+  int dt_error;       // dtcheck error: a time step above dt_cfl is an error
+  int fixed_dim[3][2];    // 1 where a box side is a fixed ('f') boundary
+  bigint nfault;          // faults detected on this rank (faults warn)
+  bigint nfault_run;      // ... at the start of the run
 
   std::vector<PairASPH *> owner;    // per atom type: the pair_style asph that has it
   double **rate0;                   // rates at the start of the step: drho, du, dS (6), dG (9)
   double **vgrad;                   // per-atom output: L (9, row-major)
 
   double cfl_estimate(bool log);
-  void check_state(int i, const char *when);
+  void check_state(int i, const char *when, bool force);
+  void check_lost(int i);
+  void fault(const std::string &msg);
   void copy_velgrad();
 };
 

@@ -1,0 +1,195 @@
+"""Run-time faults are detected by fix asph, not propagated: a NaN or Inf in f, x, v,
+rho, u, S or G, a G that is not positive definite, rho <= 0, an atom leaving the box
+through a fixed boundary, and a time step above the CFL estimate (dtcheck). Each
+stops the run with a LAMMPS ERROR that names the quantity, the atom ID and the step;
+with `faults warn` the fix warns, counts (f_ID[4]) and goes on.
+
+Faults are injected through the Python module between runs (with `run N pre no`
+the fix's own check at the next step sees them; with a normal run start the setup
+checks of pair_style asph or fix asph do), or arise in a run (an Inf force from fix
+addforce, a time step far too large, an atom shot out of the box).
+
+Catches: a NaN that runs on silently into the output, a crash instead of a message,
+a message without the atom or the step, a hang when the fault is on another rank."""
+
+import re
+
+import pytest
+
+from asph_testutil import run_lmp, run_python
+
+BOX = """units micro
+atom_style asph
+atom_modify map array
+boundary {bnd}
+comm_modify vel yes
+lattice sc 1.0
+region box block {lo} {hi} {lo} {hi} {lo} {hi}
+create_box 1 box
+region inner block 0 3 0 3 0 3
+create_atoms 1 region inner
+mass * 1.061
+asph_shape all 0.8 0.8 0.8 0 0 0 rho 1.061 u 1.0
+pair_style asph shear 100
+pair_coeff * * 4.5
+timestep 0.001
+"""
+BASE = BOX.format(bnd="s s s", lo=0, hi=3)
+FIXED = BOX.format(bnd="f f f", lo=-2, hi=5)
+
+
+def clean_failure(p):
+    assert p.returncode > 0, f"expected a normal error exit, got {p.returncode}:\n" + p.out[-3000:]
+    for text in ("Segmentation", "Aborted", "terminate called", "core dumped", "NO ERROR"):
+        assert text not in p.out, p.out[-3000:]
+    return [l for l in p.out.splitlines() if l.startswith("ERROR")]
+
+
+def inject(stmt, run="run 3 pre no", fix="fix int all asph", tmp=None):
+    """run 2 steps, then `stmt` on the Python module's arrays (atom index 4 = ID 5),
+    then `run`"""
+    code = f"""import asphtribo
+lmp = asphtribo.lammps(cmdargs=["-log", "none", "-nocite"])
+lmp.commands_string('''{BASE}{fix}
+thermo_style custom step f_int[4]
+run 2''')
+a = lmp.numpy.extract_atom
+{stmt}
+lmp.command("{run}")
+print("faults:", lmp.extract_fix("int", 0, 1, 3))
+print("NO ERROR")
+"""
+    return run_python(code, cwd=tmp)
+
+
+FAULTS = [
+    # (id, injected statement, run command, ERROR regex)
+    ("u nan, run start", "a('esph')[4] = float('nan')", "run 3",
+     r"fix asph: u of atom 5 is not finite at step 2 \(start of run\): u = \(nan\)"),
+    ("S inf, run start", "a('smd_stress')[4][2] = float('inf')", "run 3",
+     r"fix asph: S of atom 5 is not finite at step 2 \(start of run\): S = \(\S+ \S+ inf "),
+    ("v inf, run start", "a('v')[4][1] = float('-inf')", "run 3",
+     r"fix asph: v of atom 5 is not finite at step 2 \(start of run\): v = \(\S+ -inf \S+\)"),
+    ("rho -1, run start (pair's check)", "a('rho')[4] = -1", "run 3",
+     r"pair_style asph: atom 5 has rho = -1 \(must be > 0\)"),
+    ("rho -1, in the run", "a('rho')[4] = -1", "run 3 pre no",
+     r"fix asph: rho of atom 5 is -1(\.\d+)? at step 3 \(full-step estimate\)"),
+    ("rho nan, in the run", "a('rho')[4] = float('nan')", "run 3 pre no",
+     r"fix asph: rho of atom 5 is not finite at step 3 \(full-step estimate\): rho = \(nan\)"),
+    ("u inf, in the run", "a('esph')[4] = float('inf')", "run 3 pre no",
+     r"fix asph: u of atom 5 is not finite at step 3 \(full-step estimate\): u = \(inf\)"),
+    ("G not SPD, in the run", "a('smd_data_9')[4][:] = [1, 0, 0, 0, 1, 0, 0, 0, -1]",
+     "run 3 pre no",
+     r"fix asph: G of atom 5 is not positive definite at step 3 \(full-step estimate\): G = \(1 "),
+    ("G nan, in the run", "a('smd_data_9')[4][4] = float('nan')", "run 3 pre no",
+     r"fix asph: G of atom 5 is not finite at step 3 \(full-step estimate\): G = \(.*nan"),
+    ("G singular, run start (pair's check)", "a('smd_data_9')[4][:] = [1, 0, 0, 0, 1, 0, 0, 0, 0]",
+     "run 3", r"pair_style asph: atom 5 has G = \(1 0 0 0 1 0 0 0 0\), which is not positive "
+     r"definite"),
+    ("x nan, in the run", "a('x')[4][0] = float('nan')", "run 3 pre no",
+     r"fix asph: x of atom 5 is not finite at step 3"),
+]
+
+
+@pytest.mark.parametrize("case", FAULTS, ids=[c[0] for c in FAULTS])
+def test_injected_fault_stops_the_run(case, tmp_path):
+    name, stmt, run, pattern = case
+    errors = clean_failure(inject(stmt, run, tmp=str(tmp_path)))
+    assert any(re.search(pattern, l) for l in errors), "\n".join(errors)
+    # a fault found by fix asph says how to go on
+    assert all("faults warn" in l for l in errors if "fix asph:" in l)
+
+
+# the force: an Inf from another fix in the middle of a run
+def test_inf_force_in_the_run():
+    p = run_lmp(BASE + """fix int all asph
+group one id 14
+variable fz atom 1e-300^(1-3*(step>=3))
+fix push one addforce 0 0 v_fz
+run 10
+""")
+    errors = clean_failure(p)
+    assert any(re.search(r"fix asph: f of atom 14 is not finite at step 3 \(end of step\): "
+                         r"f = \(\S+ \S+ inf\)", l) for l in errors), "\n".join(errors)
+
+
+# a time step far above the CFL estimate: by default a warning at the run start
+# (the run goes on; here the block flies apart without a NaN, which no check can
+# tell from a physical explosion), with dtcheck error an error that stops it
+def test_time_step_too_large():
+    script = BASE + """velocity all create 100 1 dist gaussian
+fix int all asph{}
+timestep 0.5
+run 20
+"""
+    p = run_lmp(script.format(""))
+    assert p.returncode == 0, p.out[-2000:]
+    assert re.search(r"WARNING: fix asph: timestep 0.5 is larger than the CFL estimate 0.0333\d* "
+                     r"\(C = 0.3, limited by atom \d+\)", p.out), p.out[-2000:]
+    errors = clean_failure(run_lmp(script.format(" dtcheck error")))
+    assert any(re.search(r"fix asph: timestep 0.5 at step 0 is larger than the CFL estimate "
+                         r"0.0333\d* \(C = 0.3, limited by atom \d+; dtcheck error\)", l)
+               for l in errors), "\n".join(errors)
+
+
+# an atom through a fixed boundary: named when it crosses (LAMMPS would drop it at the
+# next reneighbouring and count it at the next thermo output)
+def test_atom_leaving_through_a_fixed_boundary():
+    p = run_lmp(FIXED + """fix int all asph
+velocity all set 0 0 0
+group one id 64
+velocity one set 0 0 1000
+thermo 100
+run 10
+""")
+    errors = clean_failure(p)
+    assert any(re.search(r"fix asph: atom 64 left the box through the fixed boundary z at step \d+: "
+                         r"z = \S+ outside \[-2, 5\)", l) for l in errors), "\n".join(errors)
+
+
+def test_lammps_lost_atoms_is_an_error_by_default():
+    """atoms that no fix asph integrates: LAMMPS' own check (thermo_modify lost error
+    is LAMMPS' default), at the next thermo output"""
+    p = run_lmp(FIXED.replace("pair_style asph shear 100\npair_coeff * * 4.5\n",
+                              "pair_style zero 1.0\npair_coeff * *\n") + """fix n all nve
+group one id 64
+velocity one set 0 0 1000
+thermo 5
+run 10
+""")
+    errors = clean_failure(p)
+    assert any(re.search(r"Lost atoms: original 64 current 63", l) for l in errors), \
+        "\n".join(errors)
+
+
+def test_faults_warn_counts_and_goes_on(tmp_path):
+    p = inject("a('esph')[4] = float('nan')", "run 3", fix="fix int all asph faults warn",
+               tmp=str(tmp_path))
+    assert p.returncode == 0, p.out[-3000:]
+    assert "WARNING: fix asph: u of atom 5 is not finite at step 2 (start of run)" in p.out
+    m = re.search(r"faults: (\S+)", p.out)
+    assert m and float(m.group(1)) >= 1, p.out[-2000:]
+    assert re.search(r"WARNING: fix asph: \d+ fault\(s\) detected in this run \(faults warn\)",
+                     p.out), p.out[-2000:]
+
+
+def test_no_fault_no_count(tmp_path):
+    """a healthy run: no warning, count 0"""
+    p = inject("pass", "run 5", fix="fix int all asph faults warn", tmp=str(tmp_path))
+    assert p.returncode == 0 and "faults: 0.0" in p.out, p.out[-2000:]
+    assert "fault(s) detected" not in p.out and "WARNING: fix asph" not in p.out
+
+
+def test_fault_on_another_rank_stops_all_ranks():
+    """the fault is on rank 1 of 2: an error on that rank, every rank stops, no hang"""
+    p = run_lmp(BASE + """fix int all asph
+group one id 64
+variable fz atom 1e-300^(1-3*(step>=3))
+fix push one addforce 0 0 v_fz
+run 10
+""", np=2, timeout=120)
+    assert p.returncode != 0
+    assert re.search(r"ERROR on proc \d: fix asph: f of atom 64 is not finite at step 3", p.out), \
+        p.out[-3000:]
+    for text in ("Segmentation", "terminate called"):
+        assert text not in p.out
