@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The main job. Fresh Debian 12 machine, as root: install the Debian packages the build
+# needs, build ASPH-TRIBO (no tests), run the smooth-contact friction example
+# (examples/smooth, default size: 10 uN, G = (0.2, 0.2, 0.1)), print the friction
+# coefficient statistics and write the friction plot.
+#
+# usage: bash tools/main-job.sh [output-dir]      (default: <build-dir>/main-job)
+#   env: BUILD=build-dir (default build), NP=MPI ranks (default min(nproc, 4)),
+#        EXTRA="-var G33 0.05 ..." (more lmp_asph arguments for the example)
+#
+# Outputs, all in the output directory:
+#   log.smooth          LAMMPS log of the run (thermo: c_fric[1..3] = F_fri, F_nor, mu)
+#   mu-stats.txt        asph-analyze friction statistics (also printed)
+#   mu-stats.json       the same as JSON
+#   friction.png        F_fri, F_nor and mu against sliding distance (asph-plot friction)
+#   smooth.*.restart    periodic restart files of the sliding stage
+set -euo pipefail
+cd "$(dirname "$0")/.."
+repo=$PWD
+build=${BUILD:-build}
+case $build in /*) ;; *) build=$repo/$build ;; esac
+out=${1:-$build/main-job}
+
+# --- 1. Debian packages (the same list as tools/install-and-test.sh) ---------------
+pkgs="lammps liblammps-dev python3-lammps libopenmpi-dev openmpi-bin libeigen3-dev
+      libgtest-dev cmake g++ make python3-numpy python3-pytest python3-matplotlib"
+missing=$(for p in $pkgs; do dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q "ok installed" || echo "$p"; done)
+if [ -n "$missing" ]; then
+  echo "main-job: installing" $missing
+  if [ "$(id -u)" -ne 0 ]; then echo "main-job: need root to apt-get install" >&2; exit 1; fi
+  apt-get update -q
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q $missing
+fi
+
+# --- 2. build (lmp_asph and the Python module; no tests, no PLUGIN LAMMPS) ---------
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release \
+      -DASPHTRIBO_ENABLE_TESTS=OFF -DASPHTRIBO_PLUGIN_HOST=OFF
+cmake --build "$build" -j "$(nproc)"
+lmp=$build/lmp_asph
+[ -x "$lmp" ] || { echo "main-job: $lmp was not built" >&2; exit 1; }
+
+# --- 3. run examples/smooth at its default size --------------------------------------
+np=${NP:-$(nproc)}
+[ "$np" -gt 4 ] && np=4
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+cp examples/smooth/in.smooth examples/smooth/smooth-small.data \
+   examples/smooth/smooth-small.groups "$out"/
+cd "$out"
+rm -f smooth.*.restart
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+echo "main-job: running examples/smooth on $np MPI ranks in $out (about 1.5 minutes on 2 free cores)"
+start=$(date +%s)
+mpirun -np "$np" "$lmp" -in in.smooth -var pot "$repo/potentials/SiO2_alpha.asph" \
+       -log log.smooth ${EXTRA:-} > lmp.out
+echo "main-job: run finished in $(( $(date +%s) - start )) s (log: $out/log.smooth)"
+
+# --- 4. friction statistics and plot -----------------------------------------------
+export PYTHONPATH=$build/python:$repo/tools${PYTHONPATH:+:$PYTHONPATH}
+py=/usr/bin/python3
+$py "$repo/tools/asph-analyze" friction log.smooth | tee mu-stats.txt
+$py "$repo/tools/asph-analyze" friction log.smooth --json > mu-stats.json
+$py "$repo/tools/asph-plot" friction log.smooth --label "smooth, 10 uN" -o friction.png
+echo "main-job: statistics in $out/mu-stats.txt, plot in $out/friction.png"
+echo "main-job: the paper (smooth, 10 uN, steady sliding): mu mean 0.1376, min 0.1228, max 0.1634, stick/slip 2.0"
