@@ -29,9 +29,21 @@ add_library(asphtribo_objs OBJECT ${ASPHTRIBO_SOURCES})
 set_target_properties(asphtribo_objs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(asphtribo_objs PUBLIC ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO ${LAMMPS_SRC}
                            ${MPI_CXX_INCLUDE_DIRS})
-target_compile_definitions(asphtribo_objs PUBLIC ${LAMMPS_SIZES} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX)
+target_compile_definitions(asphtribo_objs PUBLIC ${LAMMPS_SIZES} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX
+  ASPHTRIBO_INSTALL_POTENTIALS="${CMAKE_INSTALL_FULL_DATADIR}/asphtribo/potentials"
+  ASPHTRIBO_SOURCE_POTENTIALS="${PROJECT_SOURCE_DIR}/potentials")
 target_link_libraries(asphtribo_objs PUBLIC Eigen3::Eigen)
 target_compile_options(asphtribo_objs PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# OpenMP threads in pair_style asph (doc/performance.md); OMP_NUM_THREADS sets the count
+find_package(OpenMP)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(asphtribo_objs PUBLIC OpenMP::OpenMP_CXX)
+endif()
+# opt-in, not portable: tune for the build machine's CPU
+option(ASPHTRIBO_NATIVE "Compile the package with -march=native (binaries for this CPU only)" OFF)
+if(ASPHTRIBO_NATIVE)
+  target_compile_options(asphtribo_objs PRIVATE -march=native)
+endif()
 
 # plugin: links no liblammps (nor MPI); takes both from the host process
 add_library(asphtriboplugin MODULE src/ASPH-TRIBO/asphtribo_plugin.cpp)

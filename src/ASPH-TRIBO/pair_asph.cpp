@@ -6,9 +6,11 @@
 #include "pair_asph.h"
 
 #include "asph_compat.h"
+#include "asph_files.h"
 #include "asph_layout.h"
 #include "asph_math.h"
 #include "asph_pair_math.h"
+#include "pair_asph_kernel.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -23,25 +25,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 
 using namespace LAMMPS_NS;
 namespace am = asphtribo::math;
 namespace pm = asphtribo::pairmath;
 namespace pp = asphtribo::params;
+namespace pk = asphtribo::pairkernel;
 using am::Mat3;
 using am::Vec3;
-
-namespace {
-
-inline void add9(double *dst, const Mat3 &m)
-{
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) dst[3 * a + b] += m(a, b);
-}
-
-}    // namespace
 
 /* ---------------------------------------------------------------------- */
 
@@ -58,6 +56,15 @@ PairASPH::PairASPH(LAMMPS *lmp) : Pair(lmp)
   detG = csound = nullptr;
   diagnose = 0;
   npairs_cut = npairs_kernel = 0.0;
+  packed = tbuf = nullptr;
+  tbuf_stride = 0;
+  packed_max = tbuf_threads = 0;
+#if defined(_OPENMP)
+  // threads only on request: with one MPI rank per core the default would oversubscribe
+  nthreads = getenv("OMP_NUM_THREADS") ? std::max(1, omp_get_max_threads()) : 1;
+#else
+  nthreads = 1;
+#endif
 }
 
 PairASPH::~PairASPH()
@@ -74,6 +81,8 @@ PairASPH::~PairASPH()
   memory->destroy(sr);
   memory->destroy(detG);
   memory->destroy(csound);
+  memory->sfree(packed);
+  memory->sfree(tbuf);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -101,6 +110,21 @@ void PairASPH::grow_peratom()
   memory->grow(sr, nmax, 6, "pair:asph:sr");
   memory->grow(detG, nmax, "pair:asph:detG");
   memory->grow(csound, nmax, "pair:asph:c");
+  memory->sfree(packed);
+  packed = (double *) memory->smalloc((bigint) nmax * pk::STRIDE * sizeof(double),
+                                      "pair:asph:packed");
+  packed_max = nmax;
+}
+
+// per-thread accumulators: grown with nmax or the thread count
+void PairASPH::grow_thread_buffers(int nth, int nall)
+{
+  if (tbuf && tbuf_threads >= nth && tbuf_stride >= (size_t) nall * pk::NACC) return;
+  memory->sfree(tbuf);
+  tbuf_stride = (size_t) nmax * pk::NACC;
+  tbuf_threads = std::max(nth, tbuf_threads);
+  tbuf = (double *) memory->smalloc((bigint) tbuf_threads * tbuf_stride * sizeof(double),
+                                    "pair:asph:tbuf");
 }
 
 /* ----------------------------------------------------------------------
@@ -128,89 +152,110 @@ void PairASPH::compute(int eflag, int vflag)
     check_atoms(semi_axis.data());
   }
 
-  // per-atom tables, ghosts included: det G, c (eq. 12 text), sigma/rho^2 (eq. 13)
+  // per-atom tables, ghosts included: det G, c (eq. 12 text), sigma/rho^2 (eq. 13),
+  // and the packed per-atom record of the pair loop (pair_asph_kernel.h)
+  const am::KernelParams kp = am::kernel_params(par.alpha_W, par.eta_cut);
+  double *pbuf = packed;
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) num_threads(nthreads)
+#endif
   for (int i = 0; i < nall; ++i) {
     for (int k = 0; k < 9; ++k) L[i][k] = 0.0;
+    double *rec = pbuf + (size_t) i * pk::STRIDE;
     if (!typeflag[type[i]]) {
       detG[i] = csound[i] = 0.0;
       for (int k = 0; k < 6; ++k) sr[i][k] = 0.0;
+      for (int k = 0; k < pk::STRIDE; ++k) rec[k] = 0.0;
+      for (int a = 0; a < 3; ++a) rec[pk::X + a] = x[i][a], rec[pk::V + a] = vest[i][a];
       continue;
     }
     detG[i] = am::load_mat9(gmat[i]).determinant();
     const double p = am::eos_pressure(par.h_cr, rho[i], u[i]);
     csound[i] = am::eos_sound_speed(par.h_cr, rho[i], p);
     pm::stress_over_rho2_sym6(p, smat[i], rho[i], sr[i]);
+    pk::pack_atom(rec, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i], rho[i],
+                  mass[type[i]]);
   }
 
-  const am::KernelParams kp = am::kernel_params(par.alpha_W, par.eta_cut);
-  const am::ViscParams vp = {par.alpha_Pi, par.beta_Pi, par.eps};
+  pk::Setup ks;
+  ks.alpha_W = kp.alpha_W;
+  ks.etacut2 = kp.eta_cut * kp.eta_cut;
+  ks.alpha_Pi = par.alpha_Pi;
+  ks.beta_Pi = par.beta_Pi;
+  ks.eps2 = par.eps * par.eps;
+  ks.packed = packed;
+  ks.type = type;
+  ks.cutsq = cutsq;
+  ks.nlocal = nlocal;
+  ks.ilist = list->ilist;
+  ks.numneigh = list->numneigh;
+  ks.firstneigh = list->firstneigh;
   const int inum = list->inum;
-  int *ilist = list->ilist, *numneigh = list->numneigh, **firstneigh = list->firstneigh;
+
+  // the virial per pair is needed only without fdotr or per atom; ev_tally is not
+  // thread-safe, so those (rare) calls run on one thread
+  const int need_tally = vflag_atom || cvflag_atom || (vflag_global && !vflag_fdotr);
+  const int nth = need_tally ? 1 : nthreads;
+  grow_thread_buffers(nth, nall);
+
+  // the i loop in chunks handed out dynamically (the half list is uneven, and the
+  // machine may be shared): which thread's buffer gets a contribution varies, so
+  // threaded results vary between runs at round-off (serial: fixed order)
+  const int chunk = 16;
+  const int nchunk = (inum + chunk - 1) / chunk;
+
   double ncut = 0.0, nkernel = 0.0;
-
-  for (int ii = 0; ii < inum; ++ii) {
-    const int i = ilist[ii];
-    const int itype = type[i];
-    const Vec3 xi = am::load_vec3(x[i]), vi = am::load_vec3(vest[i]);
-    const Mat3 Gi = am::load_mat9(gmat[i]), sri = am::load_sym6(sr[i]);
-    const double mi = mass[itype], rhoi = rho[i];
-    Vec3 ai = Vec3::Zero();
-    Mat3 Li = Mat3::Zero();
-    double drhoi = 0.0, dui = 0.0;
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-
-    for (int jj = 0; jj < jnum; ++jj) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      const Vec3 rij = xi - am::load_vec3(x[j]);
-      if (rij.squaredNorm() >= cutsq[itype][jtype]) continue;
-      // each pair is seen twice over all ranks with newton off and a ghost j
-      const double w = (newton_pair || j < nlocal) ? 2.0 : 1.0;
-      ncut += w;
-
-      // eq. 10-11, the pair average of sec. 2.1, truncated at |G r| = eta_cut
-      const am::KernelSide si = am::kernel_side(kp, Gi, detG[i], rij);
-      const am::KernelSide sj = am::kernel_side(kp, am::load_mat9(gmat[j]), detG[j], rij);
-      if (si.W == 0.0 && sj.W == 0.0) continue;
-      nkernel += w;
-      const Vec3 g = am::kernel_pair(si, sj).gradW;    // grad_i W_ij = -grad_j W_ji
-
-      // velocities: the full-step estimate vest of fix asph (as the SPH package)
-      const Vec3 vij = vi - am::load_vec3(vest[j]);
-      const double mj = mass[jtype], rhoj = rho[j];
-      // eq. 12, by default in the dissipative form (asph_math.h), and A_ij = sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I
-      // (eq. 2 with the erratum -Pi_ij; A_ij = A_ji)
-      const double Pi = par.visc == pp::VISC_PAPER
-          ? am::visc_Pi_pair(vp, vij, rij, si.eta, sj.eta, csound[i], csound[j], rhoi, rhoj)
-          : am::visc_Pi_pair_dissipative(vp, vij, g, si.eta, sj.eta, csound[i], csound[j],
-                                         rhoi, rhoj);
-      const Mat3 A = am::pair_tensor(sri, am::load_sym6(sr[j]), Pi);
-
-      ai += am::pair_accel(mj, A, g);
-      drhoi += am::pair_drho(mj, vij, g);    // eq. 1, sign erratum
-      dui += am::pair_du(mj, vij, A, g);     // eq. 3, Pi sign erratum
-      Li += am::pair_velgrad(mj, rhoj, vij, g);
-
-      if (newton_pair || j < nlocal) {
-        // j side: grad_j W_ji = -g, v_ji = -v_ij (see asph_math.h, "pair rates")
-        const Vec3 fj = -mj * am::pair_accel(mi, A, g);
-        for (int a = 0; a < 3; ++a) f[j][a] += fj(a);
-        drho[j] += am::pair_drho(mi, vij, g);
-        du[j] += am::pair_du(mi, vij, A, g);
-        add9(L[j], am::pair_velgrad(mi, rhoi, vij, g));
+#if defined(_OPENMP)
+#pragma omp parallel num_threads(nth) reduction(+ : ncut, nkernel)
+#endif
+  {
+#if defined(_OPENMP)
+    const int tid = omp_get_thread_num();
+#else
+    const int tid = 0;
+#endif
+    double *acc = tbuf + (size_t) tid * tbuf_stride;
+    std::fill(acc, acc + (size_t) nall * pk::NACC, 0.0);
+    const bool paper = par.visc == pp::VISC_PAPER;
+    PairASPH *tally = need_tally ? this : nullptr;
+#if defined(_OPENMP)
+#pragma omp for schedule(dynamic) nowait
+#endif
+    for (int c = 0; c < nchunk; ++c) {
+      const int lo = c * chunk, hi = std::min(inum, lo + chunk);
+      pk::Counts cnt = {0.0, 0.0};
+      if (tally) {    // per-pair virial: the plain loop
+        if (newton_pair)
+          paper ? pk::pair_loop<1, 1>(ks, lo, hi, acc, cnt, tally)
+                : pk::pair_loop<1, 0>(ks, lo, hi, acc, cnt, tally);
+        else
+          paper ? pk::pair_loop<0, 1>(ks, lo, hi, acc, cnt, tally)
+                : pk::pair_loop<0, 0>(ks, lo, hi, acc, cnt, tally);
+      } else {
+        if (newton_pair)
+          paper ? pk::pair_loop_simd<1, 1>(ks, lo, hi, acc, cnt)
+                : pk::pair_loop_simd<1, 0>(ks, lo, hi, acc, cnt);
+        else
+          paper ? pk::pair_loop_simd<0, 1>(ks, lo, hi, acc, cnt)
+                : pk::pair_loop_simd<0, 0>(ks, lo, hi, acc, cnt);
       }
-      if (evflag) {
-        const Vec3 fij = (mi * mj) * (A * g);
-        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fij(0), fij(1), fij(2), rij(0), rij(1),
-                     rij(2));
+      ncut += cnt.cut;
+      nkernel += cnt.kernel;
+    }
+#if defined(_OPENMP)
+#pragma omp barrier
+#pragma omp for schedule(static)
+#endif
+    // reduction over the threads, in thread order (deterministic)
+    for (int i = 0; i < nall; ++i) {
+      for (int t = 0; t < nth; ++t) {
+        const double *b = tbuf + (size_t) t * tbuf_stride + (size_t) i * pk::NACC;
+        for (int a = 0; a < 3; ++a) f[i][a] += b[pk::AF + a];
+        drho[i] += b[pk::ADRHO];
+        du[i] += b[pk::ADU];
+        for (int k = 0; k < 9; ++k) L[i][k] += b[pk::AL + k];
       }
     }
-    // force = m a (init_style insists on units where ftm2v = 1)
-    for (int a = 0; a < 3; ++a) f[i][a] += mi * ai(a);
-    drho[i] += drhoi;
-    du[i] += dui;
-    add9(L[i], Li);
   }
   npairs_cut = ncut;
   npairs_kernel = nkernel;
@@ -355,7 +400,7 @@ void PairASPH::set_param(const std::string &key, const std::string &value, const
 void PairASPH::read_material(const std::string &file, int *seen)
 {
   if (comm->me == 0) {
-    const std::string path = utils::get_potential_file_path(file);
+    const std::string path = asphtribo::find_material_file(file);
     if (path.empty())
       error->one(FLERR, "pair_style asph: cannot open material file {}: {}", file,
                  utils::getsyserror());
@@ -363,7 +408,7 @@ void PairASPH::read_material(const std::string &file, int *seen)
       error->one(FLERR, "pair_style asph: material file {} has no UNITS: tag in its first line",
                  file);
     // checks the UNITS tag against the units command (error if they differ)
-    PotentialFileReader reader(lmp, file, "pair_style asph material");
+    PotentialFileReader reader(lmp, path, "pair_style asph material");
     char *line;
     int nline = 0;
     try {
@@ -543,5 +588,6 @@ void *PairASPH::extract(const char *name, int &dim)
 
 double PairASPH::memory_usage()
 {
-  return (double) nmax * (9 + 6 + 9 + 6 + 2) * sizeof(double);
+  return (double) nmax * (9 + 6 + 9 + 6 + 2 + pk::STRIDE) * sizeof(double) +
+      (double) tbuf_threads * tbuf_stride * sizeof(double);
 }

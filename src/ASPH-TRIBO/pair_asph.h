@@ -50,6 +50,12 @@ class PairASPH : public Pair {
   const Params &params() const { return par; }
   // 1 if atom type t appears in a pair_coeff of this instance
   int has_type(int t) const { return typeflag ? typeflag[t] : 0; }
+  // ev_tally_xyz for the pair loop of pair_asph_kernel.h (one thread only)
+  void tally_xyz(int i, int j, int nlocal, int newton, double fx, double fy, double fz,
+                 double dx, double dy, double dz)
+  {
+    ev_tally_xyz(i, j, nlocal, newton, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
+  }
 
  protected:
   Params par;
@@ -62,9 +68,15 @@ class PairASPH : public Pair {
   double **sr;               // sigma/rho^2, Voigt
   int diagnose;              // report on the first compute() after init
   double npairs_cut, npairs_kernel;
+  double *packed;             // per-atom records of the pair loop (pair_asph_kernel.h)
+  double *tbuf;               // per-thread accumulators, nthreads x tbuf_stride
+  size_t tbuf_stride;
+  int packed_max, tbuf_threads;
+  int nthreads;               // OpenMP threads of the pair loop (OMP_NUM_THREADS)
 
   void allocate();
   void grow_peratom();
+  void grow_thread_buffers(int nth, int nall);
   void check_atoms(double *semi_axis);
   void report(const double *semi_axis);
   void read_material(const std::string &file, int *seen);
