@@ -93,3 +93,20 @@ create_atoms 1 box
 mass 1 1.061
 {extra}
 """
+
+
+def free_block(n, mass=1.061):
+    """Commands for a simple-cubic block (spacing 1 um) of n or (nx, ny, nz) asph
+    atoms with free (s s s) boundaries and ghost velocities, units micro."""
+    nx, ny, nz = (n, n, n) if isinstance(n, int) else n
+    return f"""units micro
+atom_style asph
+atom_modify map array
+boundary s s s
+comm_modify vel yes
+lattice sc 1.0
+region box block 0 {nx} 0 {ny} 0 {nz}
+create_box 1 box
+create_atoms 1 box
+mass 1 {mass}
+"""

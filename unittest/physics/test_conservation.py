@@ -5,7 +5,7 @@ turns kinetic into internal energy (the Pi sign erratum of eq. 2-3)."""
 
 import numpy as np
 
-from asph_testutil import new_lammps
+from asph_testutil import free_block, new_lammps
 
 MASS = 1.061      # pg; spacing 1 um, so rho = MASS
 FIX = "int"
@@ -16,17 +16,7 @@ def block(n=(6, 6, 6), g=0.8, pair="shear 100", u0=10.0, vamp=0.5, seed=1, pertu
     """A simple-cubic block with G = g I (optionally perturbed per atom, rotated and
     anisotropic), rho = MASS, u = u0, random velocities of rms vamp."""
     lmp = new_lammps()
-    lmp.commands_string(f"""units micro
-atom_style asph
-atom_modify map array
-boundary s s s
-comm_modify vel yes
-lattice sc 1.0
-region box block 0 {n[0]} 0 {n[1]} 0 {n[2]}
-create_box 1 box
-create_atoms 1 box
-mass 1 {MASS}
-pair_style asph {pair}
+    lmp.commands_string(f"""{free_block(n, MASS)}pair_style asph {pair}
 pair_coeff 1 1 {3.5 / (g * (1 - 3 * perturb))}
 fix {FIX} all asph
 {extra}""")

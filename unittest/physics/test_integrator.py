@@ -6,7 +6,7 @@ import re
 
 import numpy as np
 
-from asph_testutil import new_lammps, run_lmp
+from asph_testutil import free_block, new_lammps, run_lmp
 
 MASS = 1.061
 FIX = "int"
@@ -14,17 +14,7 @@ FIX = "int"
 
 def block(dt, fixargs="", n=6, g=0.8, shear=100.0, u0=10.0, seed=1, log=None):
     lmp = new_lammps() if log is None else new_lammps("-log", log)
-    lmp.commands_string(f"""units micro
-atom_style asph
-atom_modify map array
-boundary s s s
-comm_modify vel yes
-lattice sc 1.0
-region box block 0 {n} 0 {n} 0 {n}
-create_box 1 box
-create_atoms 1 box
-mass 1 {MASS}
-pair_style asph shear {shear}
+    lmp.commands_string(f"""{free_block(n, MASS)}pair_style asph shear {shear}
 pair_coeff 1 1 {3.5 / g}
 fix {FIX} all asph {fixargs}
 timestep {dt}

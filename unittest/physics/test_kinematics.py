@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
 
-from asph_testutil import new_lammps
+from asph_testutil import free_block, new_lammps
 
 MASS = 1.061      # pg; lattice spacing 1 um, so rho = MASS
 FIX = "int"
@@ -20,17 +20,7 @@ KINEMATIC = "shear 0 alpha_Pi 0 beta_Pi 0"    # no force at all when u = 0 and S
 
 def block(n, G0, cut, pair=KINEMATIC, dt=0.01, S0=None):
     lmp = new_lammps()
-    lmp.commands_string(f"""units micro
-atom_style asph
-atom_modify map array
-boundary s s s
-comm_modify vel yes
-lattice sc 1.0
-region box block 0 {n} 0 {n} 0 {n}
-create_box 1 box
-create_atoms 1 box
-mass 1 {MASS}
-pair_style asph {pair}
+    lmp.commands_string(f"""{free_block(n, MASS)}pair_style asph {pair}
 pair_coeff 1 1 {cut}
 fix {FIX} all asph
 timestep {dt}

@@ -9,7 +9,7 @@ import re
 import numpy as np
 import pytest
 
-from asph_testutil import new_lammps, run_lmp
+from asph_testutil import free_block, new_lammps, run_lmp
 
 POT = os.path.join(os.environ.get("ASPHTRIBO_SOURCE", ""), "potentials", "SiO2_alpha.asph")
 ETA_CUT = (np.log(1e6) / 0.1) ** 0.25        # default: W/W(0) = 1e-6 at alpha_W = 0.1
@@ -74,17 +74,7 @@ def test_no_warning_when_cutoff_covers_kernel():
 
 def trajectory(pair, steps=5):
     lmp = new_lammps()
-    lmp.commands_string(f"""units micro
-atom_style asph
-atom_modify map array
-boundary s s s
-comm_modify vel yes
-lattice sc 1.0
-region box block 0 4 0 4 0 4
-create_box 1 box
-create_atoms 1 box
-mass 1 1.061
-asph_shape all 0.8 0.8 0.8 0 0 0 rho 2.648 u 1.0
+    lmp.commands_string(f"""{free_block(4, 1.061)}asph_shape all 0.8 0.8 0.8 0 0 0 rho 2.648 u 1.0
 velocity all create 1e9 4928 loop geom
 pair_style asph {pair}
 pair_coeff 1 1 4.5
