@@ -301,7 +301,7 @@ void PairASPH::check_atoms(double *semi_axis)
     if (asphtribo::layout::is_unset_G(g))
       error->one(FLERR,
                  "pair_style asph: atom {} has no kernel tensor G (all zero); set it with "
-                 "asph_shape, the data file or the Python module",
+                 "asph_shape or the Python module (data files do not carry G)",
                  atom->tag[i]);
     const char *why = asphtribo::layout::check_G(g);
     if (why)
