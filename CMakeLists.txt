@@ -34,6 +34,10 @@ target_compile_definitions(asphtribo_objs PUBLIC ${LAMMPS_SIZES} OMPI_SKIP_MPICX
   ASPHTRIBO_SOURCE_POTENTIALS="${PROJECT_SOURCE_DIR}/potentials")
 target_link_libraries(asphtribo_objs PUBLIC Eigen3::Eigen)
 target_compile_options(asphtribo_objs PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# the vectorised pair loop: GCC if-converts (and so vectorises) its masked lanes only if
+# FP operations may be speculated; results are unchanged (LAMMPS enables no FP traps)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO/pair_asph_cluster.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 # OpenMP threads in pair_style asph (doc/performance.md); OMP_NUM_THREADS sets the count
 find_package(OpenMP)
 if(OpenMP_CXX_FOUND)

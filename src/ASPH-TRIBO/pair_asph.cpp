@@ -10,7 +10,7 @@
 #include "asph_layout.h"
 #include "asph_math.h"
 #include "asph_pair_math.h"
-#include "pair_asph_kernel.h"
+#include "pair_asph_cluster.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -18,7 +18,7 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
-#include "neigh_list.h"
+#include "neighbor.h"
 #include "potential_file_reader.h"
 #include "tokenizer.h"
 #include "update.h"
@@ -56,9 +56,12 @@ PairASPH::PairASPH(LAMMPS *lmp) : Pair(lmp)
   detG = csound = nullptr;
   diagnose = 0;
   npairs_cut = npairs_kernel = 0.0;
-  packed = tbuf = nullptr;
-  tbuf_stride = 0;
-  packed_max = tbuf_threads = 0;
+  clist = new pk::ClusterList;
+  clist_ncalls = -1;
+  clist_nlocal = clist_nall = -1;
+  cdata = tbuf = nullptr;
+  cdata_size = tbuf_stride = 0;
+  tbuf_threads = 0;
 #if defined(_OPENMP)
   // threads only on request: with one MPI rank per core the default would oversubscribe
   nthreads = getenv("OMP_NUM_THREADS") ? std::max(1, omp_get_max_threads()) : 1;
@@ -81,8 +84,9 @@ PairASPH::~PairASPH()
   memory->destroy(sr);
   memory->destroy(detG);
   memory->destroy(csound);
-  memory->sfree(packed);
+  memory->sfree(cdata);
   memory->sfree(tbuf);
+  delete clist;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -110,21 +114,40 @@ void PairASPH::grow_peratom()
   memory->grow(sr, nmax, 6, "pair:asph:sr");
   memory->grow(detG, nmax, "pair:asph:detG");
   memory->grow(csound, nmax, "pair:asph:c");
-  memory->sfree(packed);
-  packed = (double *) memory->smalloc((bigint) nmax * pk::STRIDE * sizeof(double),
-                                      "pair:asph:packed");
-  packed_max = nmax;
 }
 
-// per-thread accumulators: grown with nmax or the thread count
-void PairASPH::grow_thread_buffers(int nth, int nall)
+// per-thread accumulators (cluster layout): grown with the clusters or the thread count
+void PairASPH::grow_thread_buffers(int nth, size_t stride)
 {
-  if (tbuf && tbuf_threads >= nth && tbuf_stride >= (size_t) nall * pk::NACC) return;
+  if (tbuf && tbuf_threads >= nth && tbuf_stride >= stride) return;
   memory->sfree(tbuf);
-  tbuf_stride = (size_t) nmax * pk::NACC;
+  tbuf_stride = stride + stride / 8;    // room to grow
   tbuf_threads = std::max(nth, tbuf_threads);
   tbuf = (double *) memory->smalloc((bigint) tbuf_threads * tbuf_stride * sizeof(double),
                                     "pair:asph:tbuf");
+}
+
+// the cluster-pair list from the current atoms (after LAMMPS re-neighboured)
+void PairASPH::build_clusters()
+{
+  const int n = atom->ntypes;
+  std::vector<int> flat((size_t) (n + 1) * (n + 1), 0);
+  std::vector<int *> rows(n + 1);
+  for (int i = 0; i <= n; ++i) rows[i] = flat.data() + (size_t) i * (n + 1);
+  for (int i = 1; i <= n; ++i)
+    for (int j = i; j <= n; ++j) rows[i][j] = rows[j][i] = setflag[i][j] ? 1 : 0;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  clist->build(atom->x, atom->type, nlocal, nall, typeflag, rows.data(), cut, neighbor->skin,
+               force->newton_pair);
+  clist_ncalls = neighbor->ncalls;
+  clist_nlocal = nlocal;
+  clist_nall = nall;
+  const size_t need = (size_t) clist->nclus * pk::NF * pk::W;
+  if (need > cdata_size) {
+    memory->sfree(cdata);
+    cdata_size = need + need / 8;
+    cdata = (double *) memory->smalloc((bigint) cdata_size * sizeof(double), "pair:asph:cdata");
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -152,29 +175,41 @@ void PairASPH::compute(int eflag, int vflag)
     check_atoms(semi_axis.data());
   }
 
-  // per-atom tables, ghosts included: det G, c (eq. 12 text), sigma/rho^2 (eq. 13),
-  // and the packed per-atom record of the pair loop (pair_asph_kernel.h)
+  if (neighbor->ncalls != clist_ncalls || nlocal != clist_nlocal || nall != clist_nall)
+    build_clusters();
+  const pk::ClusterList &cl = *clist;
+
+  // per-atom tables, ghosts included: det G, c (eq. 12 text), sigma/rho^2 (eq. 13)
   const am::KernelParams kp = am::kernel_params(par.alpha_W, par.eta_cut);
-  double *pbuf = packed;
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(static) num_threads(nthreads)
 #endif
   for (int i = 0; i < nall; ++i) {
     for (int k = 0; k < 9; ++k) L[i][k] = 0.0;
-    double *rec = pbuf + (size_t) i * pk::STRIDE;
     if (!typeflag[type[i]]) {
       detG[i] = csound[i] = 0.0;
       for (int k = 0; k < 6; ++k) sr[i][k] = 0.0;
-      for (int k = 0; k < pk::STRIDE; ++k) rec[k] = 0.0;
-      for (int a = 0; a < 3; ++a) rec[pk::X + a] = x[i][a], rec[pk::V + a] = vest[i][a];
       continue;
     }
     detG[i] = am::load_mat9(gmat[i]).determinant();
     const double p = am::eos_pressure(par.h_cr, rho[i], u[i]);
     csound[i] = am::eos_sound_speed(par.h_cr, rho[i], p);
     pm::stress_over_rho2_sym6(p, smat[i], rho[i], sr[i]);
-    pk::pack_atom(rec, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i], rho[i],
-                  mass[type[i]]);
+  }
+  // the cluster blocks of the pair loop (pair_asph_kernel.h)
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) num_threads(nthreads)
+#endif
+  for (int c = 0; c < cl.nclus; ++c) {
+    double *blk = cdata + (size_t) c * pk::NF * pk::W;
+    for (int l = 0; l < pk::W; ++l) {
+      const int i = cl.perm[(size_t) c * pk::W + l];
+      if (i < 0)
+        pk::pack_pad(blk, l);
+      else
+        pk::pack_atom(blk, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i],
+                      rho[i], mass[type[i]]);
+    }
   }
 
   pk::Setup ks;
@@ -183,26 +218,30 @@ void PairASPH::compute(int eflag, int vflag)
   ks.alpha_Pi = par.alpha_Pi;
   ks.beta_Pi = par.beta_Pi;
   ks.eps2 = par.eps * par.eps;
-  ks.packed = packed;
-  ks.type = type;
+  ks.cdata = cdata;
+  ks.ctype = cl.ctype.data();
+  ks.nvalid = cl.nvalid.data();
+  ks.first = cl.first.data();
+  ks.jc = cl.jc.data();
+  ks.jrule = cl.jrule.data();
+  ks.perm = cl.perm.data();
   ks.cutsq = cutsq;
+  ks.nclocal = cl.nclocal;
   ks.nlocal = nlocal;
-  ks.ilist = list->ilist;
-  ks.numneigh = list->numneigh;
-  ks.firstneigh = list->firstneigh;
-  const int inum = list->inum;
+  ks.nlanes = pk::W;
 
   // the virial per pair is needed only without fdotr or per atom; ev_tally is not
   // thread-safe, so those (rare) calls run on one thread
   const int need_tally = vflag_atom || cvflag_atom || (vflag_global && !vflag_fdotr);
   const int nth = need_tally ? 1 : nthreads;
-  grow_thread_buffers(nth, nall);
+  const size_t stride = (size_t) cl.nclus * pk::NACC * pk::W;
+  grow_thread_buffers(nth, stride);
 
-  // the i loop in chunks handed out dynamically (the half list is uneven, and the
-  // machine may be shared): which thread's buffer gets a contribution varies, so
-  // threaded results vary between runs at round-off (serial: fixed order)
-  const int chunk = 16;
-  const int nchunk = (inum + chunk - 1) / chunk;
+  // the owned clusters in chunks handed out dynamically (the machine may be shared):
+  // which thread's buffer gets a contribution varies, so threaded results vary
+  // between runs at round-off (serial: fixed order)
+  const int chunk = 4;
+  const int nchunk = (cl.nclocal + chunk - 1) / chunk;
 
   double ncut = 0.0, nkernel = 0.0;
 #if defined(_OPENMP)
@@ -215,29 +254,23 @@ void PairASPH::compute(int eflag, int vflag)
     const int tid = 0;
 #endif
     double *acc = tbuf + (size_t) tid * tbuf_stride;
-    std::fill(acc, acc + (size_t) nall * pk::NACC, 0.0);
-    const bool paper = par.visc == pp::VISC_PAPER;
-    PairASPH *tally = need_tally ? this : nullptr;
+    std::fill(acc, acc + stride, 0.0);
+    const int paper = par.visc == pp::VISC_PAPER;
 #if defined(_OPENMP)
 #pragma omp for schedule(dynamic) nowait
 #endif
     for (int c = 0; c < nchunk; ++c) {
-      const int lo = c * chunk, hi = std::min(inum, lo + chunk);
+      const int lo = c * chunk, hi = std::min(cl.nclocal, lo + chunk);
       pk::Counts cnt = {0.0, 0.0};
-      if (tally) {    // per-pair virial: the plain loop
+      if (need_tally) {    // per-pair virial: the same loop, baseline ISA, with ev_tally
         if (newton_pair)
-          paper ? pk::pair_loop<1, 1>(ks, lo, hi, acc, cnt, tally)
-                : pk::pair_loop<1, 0>(ks, lo, hi, acc, cnt, tally);
+          paper ? pk::cluster_loop<1, 1, true>(ks, lo, hi, acc, cnt, this)
+                : pk::cluster_loop<1, 0, true>(ks, lo, hi, acc, cnt, this);
         else
-          paper ? pk::pair_loop<0, 1>(ks, lo, hi, acc, cnt, tally)
-                : pk::pair_loop<0, 0>(ks, lo, hi, acc, cnt, tally);
+          paper ? pk::cluster_loop<0, 1, true>(ks, lo, hi, acc, cnt, this)
+                : pk::cluster_loop<0, 0, true>(ks, lo, hi, acc, cnt, this);
       } else {
-        if (newton_pair)
-          paper ? pk::pair_loop_simd<1, 1>(ks, lo, hi, acc, cnt)
-                : pk::pair_loop_simd<1, 0>(ks, lo, hi, acc, cnt);
-        else
-          paper ? pk::pair_loop_simd<0, 1>(ks, lo, hi, acc, cnt)
-                : pk::pair_loop_simd<0, 0>(ks, lo, hi, acc, cnt);
+        pk::run_cluster_loop(newton_pair, paper, ks, lo, hi, acc, cnt);
       }
       ncut += cnt.cut;
       nkernel += cnt.kernel;
@@ -246,14 +279,17 @@ void PairASPH::compute(int eflag, int vflag)
 #pragma omp barrier
 #pragma omp for schedule(static)
 #endif
-    // reduction over the threads, in thread order (deterministic)
-    for (int i = 0; i < nall; ++i) {
-      for (int t = 0; t < nth; ++t) {
-        const double *b = tbuf + (size_t) t * tbuf_stride + (size_t) i * pk::NACC;
-        for (int a = 0; a < 3; ++a) f[i][a] += b[pk::AF + a];
-        drho[i] += b[pk::ADRHO];
-        du[i] += b[pk::ADU];
-        for (int k = 0; k < 9; ++k) L[i][k] += b[pk::AL + k];
+    // reduction over the threads into the atoms, in thread order (deterministic)
+    for (int c = 0; c < cl.nclus; ++c) {
+      for (int l = 0; l < cl.nvalid[c]; ++l) {
+        const int i = cl.perm[(size_t) c * pk::W + l];
+        for (int t = 0; t < nth; ++t) {
+          const double *b = tbuf + (size_t) t * tbuf_stride;
+          for (int a = 0; a < 3; ++a) f[i][a] += b[pk::acc_at(c, pk::AF + a, l)];
+          drho[i] += b[pk::acc_at(c, pk::ADRHO, l)];
+          du[i] += b[pk::acc_at(c, pk::ADU, l)];
+          for (int k = 0; k < 9; ++k) L[i][k] += b[pk::acc_at(c, pk::AL + k, l)];
+        }
       }
     }
   }
@@ -314,10 +350,16 @@ void PairASPH::check_atoms(double *semi_axis)
 
 void PairASPH::report(const double *semi_axis)
 {
-  double counts[3] = {npairs_cut, npairs_kernel, 0.0}, all[3];
+  // lanes evaluated: each i atom of an owned cluster against W lanes of each listed
+  // j cluster (pair_asph_kernel.h); a pair within the cutoff is counted twice in
+  // npairs_cut (i-j and j-i), once per evaluation
+  double lanes = 0.0;
+  for (int A = 0; A < clist->nclocal; ++A)
+    lanes += (double) clist->nvalid[A] * pk::W * (clist->first[A + 1] - clist->first[A]);
+  double counts[5] = {npairs_cut, npairs_kernel, 0.0, lanes, (double) clist->jc.size()}, all[5];
   for (int i = 0; i < atom->nlocal; ++i)
     if (typeflag[atom->type[i]]) counts[2] += 1.0;
-  MPI_Allreduce(counts, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(counts, all, 5, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
 
   const int ntypes = atom->ntypes;
@@ -329,6 +371,11 @@ void PairASPH::report(const double *semi_axis)
                  "(eta_cut = {:.6g}); mean neighbours per atom: {:.1f} within the pair cutoff, "
                  "{:.1f} inside a kernel ellipsoid\n",
                  smax, par.eta_cut, all[0] / n, all[1] / n);
+  utils::logmesg(lmp,
+                 "pair_style asph: {:.0f} cluster pairs of {} atoms, {:.1f}% of the lanes "
+                 "evaluated hold a pair within the cutoff; vector loop: {}\n",
+                 all[4], pk::W, all[3] > 0.0 ? 100.0 * 0.5 * all[0] / all[3] : 0.0,
+                 pk::cluster_loop_isa());
   for (int i = 1; i <= ntypes; ++i)
     for (int j = i; j <= ntypes; ++j) {
       if (!setflag[i][j]) continue;
@@ -497,7 +544,9 @@ void PairASPH::init_style()
                "pair_style asph needs units in which force = mass length/time^2 and pressure = "
                "force/area (micro, nano, si, cgs, lj), not units {}",
                update->unit_style);
-  asphtribo::compat::request_half_list(neighbor, this, instance_me);
+  // no LAMMPS neighbour list: the pair loop runs over its own cluster pairs, rebuilt
+  // whenever LAMMPS re-neighbours (neighbor->ncalls)
+  clist_ncalls = -1;
   diagnose = 1;
 }
 
@@ -588,6 +637,8 @@ void *PairASPH::extract(const char *name, int &dim)
 
 double PairASPH::memory_usage()
 {
-  return (double) nmax * (9 + 6 + 9 + 6 + 2 + pk::STRIDE) * sizeof(double) +
-      (double) tbuf_threads * tbuf_stride * sizeof(double);
+  return (double) nmax * (9 + 6 + 9 + 6 + 2) * sizeof(double) +
+      (double) (cdata_size + tbuf_threads * tbuf_stride) * sizeof(double) +
+      (double) (clist->perm.size() + clist->jc.size() + clist->first.size() +
+                2 * clist->ctype.size()) * sizeof(int);
 }

@@ -21,6 +21,12 @@ PairStyle(asph,PairASPH);
 
 #include <string>
 
+namespace asphtribo {
+namespace pairkernel {
+  class ClusterList;
+}
+}    // namespace asphtribo
+
 namespace LAMMPS_NS {
 
 class PairASPH : public Pair {
@@ -68,15 +74,22 @@ class PairASPH : public Pair {
   double **sr;               // sigma/rho^2, Voigt
   int diagnose;              // report on the first compute() after init
   double npairs_cut, npairs_kernel;
-  double *packed;             // per-atom records of the pair loop (pair_asph_kernel.h)
+  // the cluster-pair list and its per-step records (pair_asph_cluster.h), rebuilt
+  // when LAMMPS re-neighbours; pair asph requests no LAMMPS neighbour list
+  asphtribo::pairkernel::ClusterList *clist;
+  bigint clist_ncalls;
+  int clist_nlocal, clist_nall;
+  double *cdata;              // cluster blocks, NF x W doubles each
+  size_t cdata_size;
   double *tbuf;               // per-thread accumulators, nthreads x tbuf_stride
   size_t tbuf_stride;
-  int packed_max, tbuf_threads;
+  int tbuf_threads;
   int nthreads;               // OpenMP threads of the pair loop (OMP_NUM_THREADS)
 
   void allocate();
   void grow_peratom();
-  void grow_thread_buffers(int nth, int nall);
+  void grow_thread_buffers(int nth, size_t stride);
+  void build_clusters();
   void check_atoms(double *semi_axis);
   void report(const double *semi_axis);
   void read_material(const std::string &file, int *seen);

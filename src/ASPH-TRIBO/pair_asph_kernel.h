@@ -1,382 +1,284 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   ASPH-TRIBO: the hot loop of pair_style asph, in plain scalars.
+   ASPH-TRIBO: the hot loop of pair_style asph, over cluster pairs.
 
    The same arithmetic as the Eigen helpers of asph_math.h (kernel_side,
    kernel_pair, visc_Pi_pair[_dissipative], pair_tensor, pair_accel, pair_drho,
-   pair_du, pair_velgrad), written out on a packed per-atom record so that one
-   pair touches one contiguous block of the j atom and nothing of the i atom is
-   recomputed. The physics tests (unittest/physics) pin it against those helpers
-   and the reference pair sum; see doc/performance.md for what it costs.
+   pair_du, pair_velgrad), written out so that the compiler vectorises it. Atoms
+   are grouped into clusters of W spatially close atoms of one type
+   (pair_asph_cluster.h); a cluster's per-atom records are stored field by field
+   (structure of arrays, W lanes per field), so one i atom against one j cluster
+   is one pass of W lanes with contiguous loads and no gathers, and the j-side
+   sums of a cluster pair are contiguous vector adds. The physics tests
+   (unittest/physics) pin it against the reference pair sum; doc/performance.md
+   says what it costs.
 
-   Accumulation: each thread writes into its own buffer of NACC doubles per atom
-   (owned + ghost), i and j side alike, so the i loop can be split among threads
-   with a half list; the buffers are summed in thread order afterwards.
+   Which pairs: a cluster pair (A, B) is listed once (A local, B > A local, or B
+   ghost). Inside it the lanes are masked: within the cutoff, the upper triangle
+   of the self pair A == A, and for a ghost j with newton on a rule like that of
+   LAMMPS' half/newton lists (j "above" i in x, then y, then z; LAMMPS orders z
+   first), so that every pair of atoms is computed exactly once over all ranks:
+   the rank of the other atom sees the pair with the opposite separation. With x
+   first, most ghost clusters lie wholly above or below an owned cluster in x
+   (periodic images in x and y, or a neighbour rank's columns), so the rule is
+   decided per cluster pair when the list is built and tested per lane only
+   where the two clusters' x ranges overlap. Masked lanes get g = 0 and
+   add exact zeros: padding lanes hold a finite dummy atom far away.
+
+   Accumulation: each thread has its own buffer in the cluster layout
+   (NACC x W doubles per cluster, owned and ghost clusters), summed in thread
+   order afterwards.
 ------------------------------------------------------------------------- */
 
 #ifndef ASPHTRIBO_PAIR_ASPH_KERNEL_H
 #define ASPHTRIBO_PAIR_ASPH_KERNEL_H
 
-#include "lmptype.h"    // NEIGHMASK
+#include "asph_vexp.h"
 
 #include <cmath>
+#include <cstddef>
+#include <initializer_list>
 
 namespace asphtribo {
 namespace pairkernel {
 
-  // packed per-atom record (doubles)
+  constexpr int W = 8;    // lanes per cluster
+
+  // fields of a per-atom record (each a row of W lanes in a cluster block)
   enum {
     G = 0,        // 9, row-major G
     WN = 9,       // kernel_norm(alpha_W) det G
     SR = 10,      // 6, sigma/rho^2, Voigt xx yy zz xy xz yz
     C = 16,       // sound speed
-    RHO = 17,     //
+    IRHO = 17,    // 1 / rho
     M = 18,       // mass
     MRHO = 19,    // mass / rho
     X = 20,       // 3
     V = 23,       // 3, vest
     GG = 26,      // 6, G^T G (Voigt): |G r|^2 = r.(G^T G r), grad from G^T G r
-    STRIDE = 32
+    NF = 32
   };
-  // per-atom accumulators of a thread
+  // per-atom accumulators
   enum { AF = 0, ADRHO = 3, ADU = 4, AL = 5, NACC = 14 };
 
-  inline void pack_atom(double *rec, const double *x, const double *v, const double *g,
+  // field f of lane l of cluster c
+  inline std::size_t at(int c, int f, int l) { return ((std::size_t) c * NF + f) * W + l; }
+  inline std::size_t acc_at(int c, int k, int l) { return ((std::size_t) c * NACC + k) * W + l; }
+
+  // the record of atom (lane l of the block at blk)
+  inline void pack_atom(double *blk, int l, const double *x, const double *v, const double *g,
                         double wn, const double *sr, double c, double rho, double m)
   {
-    for (int k = 0; k < 9; ++k) rec[G + k] = g[k];
-    rec[WN] = wn;
-    for (int k = 0; k < 6; ++k) rec[SR + k] = sr[k];
-    rec[C] = c;
-    rec[RHO] = rho;
-    rec[M] = m;
-    rec[MRHO] = m / rho;
-    for (int a = 0; a < 3; ++a) rec[X + a] = x[a], rec[V + a] = v[a];
-    // G^T G, Voigt xx yy zz xy xz yz
+    for (int k = 0; k < 9; ++k) blk[(G + k) * W + l] = g[k];
+    blk[WN * W + l] = wn;
+    for (int k = 0; k < 6; ++k) blk[(SR + k) * W + l] = sr[k];
+    blk[C * W + l] = c;
+    blk[IRHO * W + l] = 1.0 / rho;
+    blk[M * W + l] = m;
+    blk[MRHO * W + l] = m / rho;
+    for (int a = 0; a < 3; ++a) blk[(X + a) * W + l] = x[a], blk[(V + a) * W + l] = v[a];
     const int ab[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
     for (int k = 0; k < 6; ++k) {
       const int a = ab[k][0], b = ab[k][1];
-      rec[GG + k] = g[a] * g[b] + g[3 + a] * g[3 + b] + g[6 + a] * g[6 + b];
+      blk[(GG + k) * W + l] = g[a] * g[b] + g[3 + a] * g[3 + b] + g[6 + a] * g[6 + b];
     }
+  }
+
+  // a padding lane: finite, far from everything (outside every cutoff), W = 0
+  inline void pack_pad(double *blk, int l)
+  {
+    for (int f = 0; f < NF; ++f) blk[f * W + l] = 0.0;
+    for (int k : {0, 4, 8}) blk[(G + k) * W + l] = 1.0;
+    for (int k = 0; k < 3; ++k) blk[(GG + k) * W + l] = 1.0;
+    blk[C * W + l] = blk[IRHO * W + l] = blk[M * W + l] = blk[MRHO * W + l] = 1.0;
+    for (int a = 0; a < 3; ++a) blk[(X + a) * W + l] = 1.0e10;
   }
 
   struct Setup {
     double alpha_W, etacut2, alpha_Pi, beta_Pi, eps2;
-    const double *packed;
-    const int *type;
+    const double *cdata;     // cluster blocks, NF x W doubles each
+    const int *ctype;        // atom type of each cluster
+    const int *nvalid;       // real atoms of each cluster (they come first)
+    const int *first, *jc;   // CSR: j clusters of local cluster A
+    const unsigned char *jrule;    // per jc entry: 1 = test the ghost rule per lane
+    const int *perm;         // lane -> atom index (-1: padding)
     double **cutsq;
+    int nclocal;             // clusters [0, nclocal) hold owned atoms
     int nlocal;
-    const int *ilist, *numneigh;
-    int **firstneigh;
+    int nlanes;              // W
   };
+
+  alignas(64) constexpr double LANE[W] = {0, 1, 2, 3, 4, 5, 6, 7};
 
   struct Counts {
     double cut, kernel;
   };
 
-  // one side of the kernel (kernel_side of asph_math.h): with M = G^T G,
-  // |eta|^2 = |G r|^2 = r.M r and gradW = -4 alpha W |eta|^2 G^T eta = -4 alpha W |eta|^2 M r
-  // (equal up to round-off); eta = G r itself only for the viscosity
-  struct Side {
-    double e2, gw[3];
-    bool in;
+  struct NoTally {
+    void tally_xyz(int, int, int, int, double, double, double, double, double, double) {}
   };
 
-  inline void side(const Setup &s, const double *__restrict rec, const double r[3], Side &o)
+  // local clusters [lo, hi); NEWTON = newton_pair, PAPER = visc paper; tally: the
+  // pair style (ev_tally_xyz per pair, one thread only) or nullptr
+  template <int NEWTON, int PAPER, bool TALLY, class Tally>
+  inline __attribute__((always_inline)) void
+  cluster_loop(const Setup &s, int lo, int hi, double *__restrict acc, Counts &cnt, Tally *tally)
   {
-    const double *m = rec + GG;
-    const double mr0 = m[0] * r[0] + m[3] * r[1] + m[4] * r[2];
-    const double mr1 = m[3] * r[0] + m[1] * r[1] + m[5] * r[2];
-    const double mr2 = m[4] * r[0] + m[5] * r[1] + m[2] * r[2];
-    o.e2 = r[0] * mr0 + r[1] * mr1 + r[2] * mr2;
-    o.in = !(o.e2 > s.etacut2);
-    o.gw[0] = mr0, o.gw[1] = mr1, o.gw[2] = mr2;
-  }
-
-  inline void side_grad(const Setup &s, const double *__restrict rec, Side &o)
-  {
-    const double pre = o.in ? -4.0 * s.alpha_W * rec[WN] * std::exp(-s.alpha_W * o.e2 * o.e2) * o.e2
-                            : 0.0;
-    o.gw[0] *= pre;
-    o.gw[1] *= pre;
-    o.gw[2] *= pre;
-  }
-
-  // v . (G r)
-  inline double v_eta(const double *__restrict rec, const double r[3], const double v[3])
-  {
-    const double *g = rec + G;
-    return v[0] * (g[0] * r[0] + g[1] * r[1] + g[2] * r[2]) +
-        v[1] * (g[3] * r[0] + g[4] * r[1] + g[5] * r[2]) +
-        v[2] * (g[6] * r[0] + g[7] * r[1] + g[8] * r[2]);
-  }
-
-  // the loop over ilist[lo, hi): NEWTON = newton_pair, PAPER = visc paper; tally:
-  // the pair style, for ev_tally_xyz (single-threaded calls only), or nullptr
-  template <int NEWTON, int PAPER, class Tally>
-  void pair_loop(const Setup &s, int lo, int hi, double *__restrict acc, Counts &cnt,
-                 Tally *tally)
-  {
-    const double *__restrict pk = s.packed;
-    const int nlocal = s.nlocal;
-    double ncut = 0.0, nkernel = 0.0;
-    for (int ii = lo; ii < hi; ++ii) {
-      const int i = s.ilist[ii];
-      const double *__restrict ri = pk + (size_t) i * STRIDE;
-      const int itype = s.type[i];
-      const double *cutsqi = s.cutsq[itype];
-      const double xi0 = ri[X], xi1 = ri[X + 1], xi2 = ri[X + 2];
-      const double vi0 = ri[V], vi1 = ri[V + 1], vi2 = ri[V + 2];
-      const double mi = ri[M], rhoi = ri[RHO], ci = ri[C], mrhoi = ri[MRHO];
-      const double *sri = ri + SR;
-      double a0 = 0.0, a1 = 0.0, a2 = 0.0, drhoi = 0.0, dui = 0.0;
-      double Li[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-      const int *jlist = s.firstneigh[i];
-      const int jnum = s.numneigh[i];
-
-      for (int jj = 0; jj < jnum; ++jj) {
-        const int j = jlist[jj] & NEIGHMASK;
-        const double *__restrict rj = pk + (size_t) j * STRIDE;
-        const double r[3] = {xi0 - rj[X], xi1 - rj[X + 1], xi2 - rj[X + 2]};
-        const double rsq = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-        if (rsq >= cutsqi[s.type[j]]) continue;
-        const bool jside = NEWTON || j < nlocal;
-        const double w = jside ? 2.0 : 1.0;
-        ncut += w;
-
-        Side si, sj;
-        side(s, ri, r, si);
-        side(s, rj, r, sj);
-        if (!si.in && !sj.in) continue;    // both W = 0 (early rejection)
-        nkernel += w;
-        side_grad(s, ri, si);
-        side_grad(s, rj, sj);
-        const double g[3] = {0.5 * (si.gw[0] + sj.gw[0]), 0.5 * (si.gw[1] + sj.gw[1]),
-                             0.5 * (si.gw[2] + sj.gw[2])};
-        const double v[3] = {vi0 - rj[V], vi1 - rj[V + 1], vi2 - rj[V + 2]};
-        const double mj = rj[M], rhoj = rj[RHO];
-
-        // eq. 12 (visc_Pi_pair / visc_Pi_pair_dissipative of asph_math.h)
-        double Pi = 0.0;
-        const double vs = PAPER ? v[0] * r[0] + v[1] * r[1] + v[2] * r[2]
-                                : v[0] * g[0] + v[1] * g[1] + v[2] * g[2];
-        if (PAPER ? vs < 0.0 : vs > 0.0) {
-          const double cij = 0.5 * (ci + rj[C]);
-          double mui = v_eta(ri, r, v) / (si.e2 + s.eps2);
-          double muj = v_eta(rj, r, v) / (sj.e2 + s.eps2);
-          if (!PAPER) mui = -std::fabs(mui), muj = -std::fabs(muj);
-          Pi = 0.5 * ((-s.alpha_Pi * cij * mui + s.beta_Pi * mui * mui) / rhoi +
-                      (-s.alpha_Pi * cij * muj + s.beta_Pi * muj * muj) / rhoj);
-        }
-        // A = sr_i + sr_j - Pi I (symmetric), Ag = A g
-        const double *srj = rj + SR;
-        const double Axx = sri[0] + srj[0] - Pi, Ayy = sri[1] + srj[1] - Pi,
-                     Azz = sri[2] + srj[2] - Pi;
-        const double Axy = sri[3] + srj[3], Axz = sri[4] + srj[4], Ayz = sri[5] + srj[5];
-        const double Ag0 = Axx * g[0] + Axy * g[1] + Axz * g[2];
-        const double Ag1 = Axy * g[0] + Ayy * g[1] + Ayz * g[2];
-        const double Ag2 = Axz * g[0] + Ayz * g[1] + Azz * g[2];
-        const double vg = v[0] * g[0] + v[1] * g[1] + v[2] * g[2];
-        const double vAg = v[0] * Ag0 + v[1] * Ag1 + v[2] * Ag2;
-
-        a0 += mj * Ag0;
-        a1 += mj * Ag1;
-        a2 += mj * Ag2;
-        drhoi += mj * vg;               // eq. 1, sign erratum
-        dui += -0.5 * mj * vAg;         // eq. 3, Pi sign erratum
-        // eq. 5: L^ab += (m_j/rho_j) (v_j - v_i)^a g^b; P = -(v_ij (x) g), shared with j
-        double P[9];
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) P[3 * a + b] = -v[a] * g[b];
-        const double cLi = rj[MRHO];
-        for (int k = 0; k < 9; ++k) Li[k] += cLi * P[k];
-
-        if (jside) {
-          double *__restrict aj = acc + (size_t) j * NACC;
-          const double mm = mj * mi;
-          aj[AF] -= mm * Ag0;
-          aj[AF + 1] -= mm * Ag1;
-          aj[AF + 2] -= mm * Ag2;
-          aj[ADRHO] += mi * vg;
-          aj[ADU] += -0.5 * mi * vAg;
-          for (int k = 0; k < 9; ++k) aj[AL + k] += mrhoi * P[k];
-        }
-        if (tally) {
-          const double mm = mi * mj;
-          tally->tally_xyz(i, j, nlocal, NEWTON, mm * Ag0, mm * Ag1, mm * Ag2, r[0], r[1], r[2]);
-        }
-      }
-      // force = m a (init_style insists on units where ftm2v = 1)
-      double *__restrict ai = acc + (size_t) i * NACC;
-      ai[AF] += mi * a0;
-      ai[AF + 1] += mi * a1;
-      ai[AF + 2] += mi * a2;
-      ai[ADRHO] += drhoi;
-      ai[ADU] += dui;
-      for (int k = 0; k < 9; ++k) ai[AL + k] += Li[k];
-    }
-    cnt.cut = ncut;
-    cnt.kernel = nkernel;
-  }
-
-
-  // The same loop, blocked for SIMD: the j within the cutoff of one i are collected in
-  // blocks of NB; pass A (vectorised) gives |G r|^2 and G^T G r of both sides, the
-  // exps are scalar, pass B (vectorised, i-side sums as SIMD reductions, so in another
-  // order: round-off) does the rest and stores the j-side terms, which a scalar pass
-  // scatters. Pairs outside both kernels get g = 0 and so add exact zeros.
-  constexpr int NB = 64;
-
-  template <int NEWTON, int PAPER>
-  void pair_loop_simd(const Setup &s, int lo, int hi, double *__restrict acc, Counts &cnt)
-  {
-    const double *__restrict pk = s.packed;
-    const int nlocal = s.nlocal;
     const double aW = s.alpha_W, ec2 = s.etacut2, eps2 = s.eps2;
     const double aPi = s.alpha_Pi, bPi = s.beta_Pi;
-    double ncut = 0.0, nkernel = 0.0;
-    alignas(64) int jb[NB];
-    alignas(64) double r0[NB], r1[NB], r2[NB];
-    alignas(64) double e2i[NB], e2j[NB], mi0[NB], mi1[NB], mi2[NB], mj0[NB], mj1[NB], mj2[NB];
-    alignas(64) double wi[NB], wj[NB];
-    alignas(64) double o0[NB], o1[NB], o2[NB], od[NB], ou[NB];      // j-side f, drho, du
-    alignas(64) double v0[NB], v1[NB], v2[NB], g0[NB], g1[NB], g2[NB];
+    // pair counts in integers: a conditional FP add "could trap" (-ftrapping-math), and
+    // GCC will not if-convert it without AVX-512's masked adds
+    long long ncut = 0, nkernel = 0;
+    // the lane count from memory (= W): with the constant, GCC unrolls the lane loop
+    // completely before it would vectorise it (AVX2, SSE2)
+    const int nl = s.nlanes;
+    alignas(64) double tf0[W], tf1[W], tf2[W], tr0[W], tr1[W], tr2[W], tm[W];
 
-    for (int ii = lo; ii < hi; ++ii) {
-      const int i = s.ilist[ii];
-      const double *__restrict ri = pk + (size_t) i * STRIDE;
-      const double *cutsqi = s.cutsq[s.type[i]];
-      const double xi0 = ri[X], xi1 = ri[X + 1], xi2 = ri[X + 2];
-      const double vi0 = ri[V], vi1 = ri[V + 1], vi2 = ri[V + 2];
-      const double mi = ri[M], rhoi = ri[RHO], ci = ri[C], mrhoi = ri[MRHO], wni = ri[WN];
-      const double Mi0 = ri[GG], Mi1 = ri[GG + 1], Mi2 = ri[GG + 2], Mi3 = ri[GG + 3],
-                   Mi4 = ri[GG + 4], Mi5 = ri[GG + 5];
-      const double Gi[9] = {ri[G], ri[G + 1], ri[G + 2], ri[G + 3], ri[G + 4],
-                            ri[G + 5], ri[G + 6], ri[G + 7], ri[G + 8]};
-      const double sri[6] = {ri[SR], ri[SR + 1], ri[SR + 2], ri[SR + 3], ri[SR + 4], ri[SR + 5]};
-      double a0 = 0.0, a1 = 0.0, a2 = 0.0, drhoi = 0.0, dui = 0.0;
-      double L0 = 0.0, L1 = 0.0, L2 = 0.0, L3 = 0.0, L4 = 0.0, L5 = 0.0, L6 = 0.0, L7 = 0.0,
-             L8 = 0.0;
-      const int *jlist = s.firstneigh[i];
-      const int jnum = s.numneigh[i];
+    for (int A = lo; A < hi; ++A) {
+      const double *__restrict pa = s.cdata + (std::size_t) A * NF * W;
+      const double *cutsqa = s.cutsq[s.ctype[A]];
+      const int qb = s.first[A], qe = s.first[A + 1];
+      const int na = s.nvalid[A];
+      for (int a = 0; a < na; ++a) {
+        const double xi0 = pa[X * W + a], xi1 = pa[(X + 1) * W + a], xi2 = pa[(X + 2) * W + a];
+        const double vi0 = pa[V * W + a], vi1 = pa[(V + 1) * W + a], vi2 = pa[(V + 2) * W + a];
+        const double mi = pa[M * W + a], irhoi = pa[IRHO * W + a], ci = pa[C * W + a];
+        const double mrhoi = pa[MRHO * W + a], wni = pa[WN * W + a];
+        const double Mi0 = pa[GG * W + a], Mi1 = pa[(GG + 1) * W + a], Mi2 = pa[(GG + 2) * W + a],
+                     Mi3 = pa[(GG + 3) * W + a], Mi4 = pa[(GG + 4) * W + a],
+                     Mi5 = pa[(GG + 5) * W + a];
+        double Gi[9], sri[6];
+        for (int k = 0; k < 9; ++k) Gi[k] = pa[(G + k) * W + a];
+        for (int k = 0; k < 6; ++k) sri[k] = pa[(SR + k) * W + a];
+        alignas(64) double ia[NACC][W];
+        for (int k = 0; k < NACC; ++k)
+          for (int l = 0; l < W; ++l) ia[k][l] = 0.0;
 
-      int jj = 0;
-      while (jj < jnum) {
-        // collect a block of j within the cutoff
-        int n = 0;
-        for (; jj < jnum && n < NB; ++jj) {
-          const int j = jlist[jj] & NEIGHMASK;
-          const double *rj = pk + (size_t) j * STRIDE;
-          const double d0 = xi0 - rj[X], d1 = xi1 - rj[X + 1], d2 = xi2 - rj[X + 2];
-          if (d0 * d0 + d1 * d1 + d2 * d2 >= cutsqi[s.type[j]]) continue;
-          jb[n] = j;
-          r0[n] = d0, r1[n] = d1, r2[n] = d2;
-          ++n;
-        }
-        if (!n) break;
+        for (int q = qb; q < qe; ++q) {
+          const int B = s.jc[q];
+          const double *__restrict pb = s.cdata + (std::size_t) B * NF * W;
+          double *__restrict ab = acc + (std::size_t) B * NACC * W;
+          const double cs = cutsqa[s.ctype[B]];
+          const bool self = B == A, ghost = B >= s.nclocal;
+          const bool rule = NEWTON && s.jrule[q];    // the per-lane rule for ghosts
+          const long long wcount = (NEWTON || !ghost) ? 2 : 1;
+          // the self pair's upper triangle, compared in doubles: an int lane test
+          // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
+          const double lmin = self ? a + 0.5 : -1.0;
 
-        // pass A: r.M r and M r for both sides
-#pragma omp simd
-        for (int k = 0; k < n; ++k) {
-          const double *rj = pk + (size_t) jb[k] * STRIDE;
-          const double x0 = r0[k], x1 = r1[k], x2 = r2[k];
-          double m0 = Mi0 * x0 + Mi3 * x1 + Mi4 * x2;
-          double m1 = Mi3 * x0 + Mi1 * x1 + Mi5 * x2;
-          double m2 = Mi4 * x0 + Mi5 * x1 + Mi2 * x2;
-          mi0[k] = m0, mi1[k] = m1, mi2[k] = m2;
-          e2i[k] = x0 * m0 + x1 * m1 + x2 * m2;
-          const double *mj = rj + GG;
-          m0 = mj[0] * x0 + mj[3] * x1 + mj[4] * x2;
-          m1 = mj[3] * x0 + mj[1] * x1 + mj[5] * x2;
-          m2 = mj[4] * x0 + mj[5] * x1 + mj[2] * x2;
-          mj0[k] = m0, mj1[k] = m1, mj2[k] = m2;
-          e2j[k] = x0 * m0 + x1 * m1 + x2 * m2;
+#pragma omp simd reduction(+ : ncut, nkernel)
+          for (int l = 0; l < nl; ++l) {
+            const double xj0 = pb[X * W + l], xj1 = pb[(X + 1) * W + l], xj2 = pb[(X + 2) * W + l];
+            const double x0 = xi0 - xj0, x1 = xi1 - xj1, x2 = xi2 - xj2;
+            const double rsq = x0 * x0 + x1 * x1 + x2 * x2;
+            // bitwise & and |, not && and ||: no branches in the loop body
+            const bool above =
+                (xj0 > xi0) | ((xj0 == xi0) & ((xj1 > xi1) | ((xj1 == xi1) & (xj2 >= xi2))));
+            const bool m = (rsq < cs) & (LANE[l] > lmin) & (!rule | above);
+            // |G r|^2 and G^T G r, both sides
+            const double mi0 = Mi0 * x0 + Mi3 * x1 + Mi4 * x2;
+            const double mi1 = Mi3 * x0 + Mi1 * x1 + Mi5 * x2;
+            const double mi2 = Mi4 * x0 + Mi5 * x1 + Mi2 * x2;
+            const double e2i = x0 * mi0 + x1 * mi1 + x2 * mi2;
+            const double *mj = pb + GG * W;
+            const double mj0 = mj[l] * x0 + mj[3 * W + l] * x1 + mj[4 * W + l] * x2;
+            const double mj1 = mj[3 * W + l] * x0 + mj[W + l] * x1 + mj[5 * W + l] * x2;
+            const double mj2 = mj[4 * W + l] * x0 + mj[5 * W + l] * x1 + mj[2 * W + l] * x2;
+            const double e2j = x0 * mj0 + x1 * mj1 + x2 * mj2;
+            const bool ini = m & !(e2i > ec2), inj = m & !(e2j > ec2);
+            ncut += m ? wcount : 0;
+            nkernel += (ini | inj) ? wcount : 0;
+            // gradW = -4 alpha W |eta|^2 G^T G r on each side (kernel_side of asph_math.h)
+            const double ei = -4.0 * aW * wni * math::exp_nonpos(-aW * e2i * e2i) * e2i;
+            const double ej =
+                -4.0 * aW * pb[WN * W + l] * math::exp_nonpos(-aW * e2j * e2j) * e2j;
+            const double wi = ini ? ei : 0.0, wj = inj ? ej : 0.0;
+            const double gg0 = 0.5 * (wi * mi0 + wj * mj0);
+            const double gg1 = 0.5 * (wi * mi1 + wj * mj1);
+            const double gg2 = 0.5 * (wi * mi2 + wj * mj2);
+            const double w0 = vi0 - pb[V * W + l], w1 = vi1 - pb[(V + 1) * W + l],
+                         w2 = vi2 - pb[(V + 2) * W + l];
+            const double mjm = pb[M * W + l], irhoj = pb[IRHO * W + l];
+            const double vg = w0 * gg0 + w1 * gg1 + w2 * gg2;
+            // eq. 12 (visc_Pi_pair / visc_Pi_pair_dissipative of asph_math.h)
+            const double vs = PAPER ? w0 * x0 + w1 * x1 + w2 * x2 : vg;
+            const double *g = pb + G * W;
+            const double vei = w0 * (Gi[0] * x0 + Gi[1] * x1 + Gi[2] * x2) +
+                w1 * (Gi[3] * x0 + Gi[4] * x1 + Gi[5] * x2) +
+                w2 * (Gi[6] * x0 + Gi[7] * x1 + Gi[8] * x2);
+            const double vej = w0 * (g[l] * x0 + g[W + l] * x1 + g[2 * W + l] * x2) +
+                w1 * (g[3 * W + l] * x0 + g[4 * W + l] * x1 + g[5 * W + l] * x2) +
+                w2 * (g[6 * W + l] * x0 + g[7 * W + l] * x1 + g[8 * W + l] * x2);
+            // mu = v.eta / (|eta|^2 + eps^2) on both sides with one division
+            const double di = e2i + eps2, dj = e2j + eps2, dij = 1.0 / (di * dj);
+            double mui = vei * dj * dij, muj = vej * di * dij;
+            if (!PAPER) mui = -std::fabs(mui), muj = -std::fabs(muj);
+            const double cij = 0.5 * (ci + pb[C * W + l]);
+            const double Pv = 0.5 * ((-aPi * cij * mui + bPi * mui * mui) * irhoi +
+                                     (-aPi * cij * muj + bPi * muj * muj) * irhoj);
+            const double Pi = (PAPER ? vs < 0.0 : vs > 0.0) ? Pv : 0.0;
+            // A = sr_i + sr_j - Pi I (symmetric), Ag = A g
+            const double *srj = pb + SR * W;
+            const double Axx = sri[0] + srj[l] - Pi, Ayy = sri[1] + srj[W + l] - Pi,
+                         Azz = sri[2] + srj[2 * W + l] - Pi;
+            const double Axy = sri[3] + srj[3 * W + l], Axz = sri[4] + srj[4 * W + l],
+                         Ayz = sri[5] + srj[5 * W + l];
+            const double Ag0 = Axx * gg0 + Axy * gg1 + Axz * gg2;
+            const double Ag1 = Axy * gg0 + Ayy * gg1 + Ayz * gg2;
+            const double Ag2 = Axz * gg0 + Ayz * gg1 + Azz * gg2;
+            const double vAg = w0 * Ag0 + w1 * Ag1 + w2 * Ag2;
+            // i side: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
+            ia[AF][l] += mjm * Ag0;
+            ia[AF + 1][l] += mjm * Ag1;
+            ia[AF + 2][l] += mjm * Ag2;
+            ia[ADRHO][l] += mjm * vg;
+            ia[ADU][l] += -0.5 * mjm * vAg;
+            const double cL = -pb[MRHO * W + l];
+            ia[AL][l] += cL * w0 * gg0, ia[AL + 1][l] += cL * w0 * gg1;
+            ia[AL + 2][l] += cL * w0 * gg2, ia[AL + 3][l] += cL * w1 * gg0;
+            ia[AL + 4][l] += cL * w1 * gg1, ia[AL + 5][l] += cL * w1 * gg2;
+            ia[AL + 6][l] += cL * w2 * gg0, ia[AL + 7][l] += cL * w2 * gg1;
+            ia[AL + 8][l] += cL * w2 * gg2;
+            // j side (masked lanes add zeros; a ghost j without newton gets nothing,
+            // its own rank computes the pair again)
+            const double mm = mjm * mi;
+            const double jw = (NEWTON || !ghost) ? 1.0 : 0.0;
+            ab[AF * W + l] -= jw * mm * Ag0;
+            ab[(AF + 1) * W + l] -= jw * mm * Ag1;
+            ab[(AF + 2) * W + l] -= jw * mm * Ag2;
+            ab[ADRHO * W + l] += jw * mi * vg;
+            ab[ADU * W + l] += jw * -0.5 * mi * vAg;
+            const double c0 = -jw * mrhoi * w0, c1 = -jw * mrhoi * w1, c2 = -jw * mrhoi * w2;
+            ab[AL * W + l] += c0 * gg0, ab[(AL + 1) * W + l] += c0 * gg1;
+            ab[(AL + 2) * W + l] += c0 * gg2, ab[(AL + 3) * W + l] += c1 * gg0;
+            ab[(AL + 4) * W + l] += c1 * gg1, ab[(AL + 5) * W + l] += c1 * gg2;
+            ab[(AL + 6) * W + l] += c2 * gg0, ab[(AL + 7) * W + l] += c2 * gg1;
+            ab[(AL + 8) * W + l] += c2 * gg2;
+            if constexpr (TALLY) {
+              tf0[l] = mm * Ag0, tf1[l] = mm * Ag1, tf2[l] = mm * Ag2;
+              tr0[l] = x0, tr1[l] = x1, tr2[l] = x2;
+              tm[l] = m ? 1.0 : 0.0;
+            }
+          }
+          if constexpr (TALLY) {
+            const int i = s.perm[A * W + a];
+            for (int l = 0; l < W; ++l)
+              if (tm[l] != 0.0)
+                tally->tally_xyz(i, s.perm[B * W + l], s.nlocal, NEWTON, tf0[l], tf1[l], tf2[l],
+                                 tr0[l], tr1[l], tr2[l]);
+          }
         }
-        // the kernels (scalar exp); pre-factors -4 alpha W |eta|^2
-        for (int k = 0; k < n; ++k) {
-          const int j = jb[k];
-          const double w = (NEWTON || j < nlocal) ? 2.0 : 1.0;
-          ncut += w;
-          const bool ini = !(e2i[k] > ec2), inj = !(e2j[k] > ec2);
-          if (ini || inj) nkernel += w;
-          wi[k] = ini ? -4.0 * aW * wni * std::exp(-aW * e2i[k] * e2i[k]) * e2i[k] : 0.0;
-          wj[k] = inj ? -4.0 * aW * pk[(size_t) j * STRIDE + WN] * std::exp(-aW * e2j[k] * e2j[k]) *
-                  e2j[k] : 0.0;
-        }
-        // pass B: everything else
-#pragma omp simd reduction(+ : a0, a1, a2, drhoi, dui, L0, L1, L2, L3, L4, L5, L6, L7, L8)
-        for (int k = 0; k < n; ++k) {
-          const double *rj = pk + (size_t) jb[k] * STRIDE;
-          const double x0 = r0[k], x1 = r1[k], x2 = r2[k];
-          const double gg0 = 0.5 * (wi[k] * mi0[k] + wj[k] * mj0[k]);
-          const double gg1 = 0.5 * (wi[k] * mi1[k] + wj[k] * mj1[k]);
-          const double gg2 = 0.5 * (wi[k] * mi2[k] + wj[k] * mj2[k]);
-          const double w0 = vi0 - rj[V], w1 = vi1 - rj[V + 1], w2 = vi2 - rj[V + 2];
-          const double mj = rj[M], rhoj = rj[RHO];
-          const double vs = PAPER ? w0 * x0 + w1 * x1 + w2 * x2 : w0 * gg0 + w1 * gg1 + w2 * gg2;
-          const double *g = rj + G;
-          const double vei = w0 * (Gi[0] * x0 + Gi[1] * x1 + Gi[2] * x2) +
-              w1 * (Gi[3] * x0 + Gi[4] * x1 + Gi[5] * x2) +
-              w2 * (Gi[6] * x0 + Gi[7] * x1 + Gi[8] * x2);
-          const double vej = w0 * (g[0] * x0 + g[1] * x1 + g[2] * x2) +
-              w1 * (g[3] * x0 + g[4] * x1 + g[5] * x2) + w2 * (g[6] * x0 + g[7] * x1 + g[8] * x2);
-          double mui = vei / (e2i[k] + eps2), muj = vej / (e2j[k] + eps2);
-          if (!PAPER) mui = -std::fabs(mui), muj = -std::fabs(muj);
-          const double cij = 0.5 * (ci + rj[C]);
-          const double Pv = 0.5 * ((-aPi * cij * mui + bPi * mui * mui) / rhoi +
-                                   (-aPi * cij * muj + bPi * muj * muj) / rhoj);
-          const double Pi = (PAPER ? vs < 0.0 : vs > 0.0) ? Pv : 0.0;
-          const double *srj = rj + SR;
-          const double Axx = sri[0] + srj[0] - Pi, Ayy = sri[1] + srj[1] - Pi,
-                       Azz = sri[2] + srj[2] - Pi;
-          const double Axy = sri[3] + srj[3], Axz = sri[4] + srj[4], Ayz = sri[5] + srj[5];
-          const double Ag0 = Axx * gg0 + Axy * gg1 + Axz * gg2;
-          const double Ag1 = Axy * gg0 + Ayy * gg1 + Ayz * gg2;
-          const double Ag2 = Axz * gg0 + Ayz * gg1 + Azz * gg2;
-          const double vg = w0 * gg0 + w1 * gg1 + w2 * gg2;
-          const double vAg = w0 * Ag0 + w1 * Ag1 + w2 * Ag2;
-          a0 += mj * Ag0;
-          a1 += mj * Ag1;
-          a2 += mj * Ag2;
-          drhoi += mj * vg;
-          dui += -0.5 * mj * vAg;
-          const double cL = -rj[MRHO];
-          L0 += cL * w0 * gg0, L1 += cL * w0 * gg1, L2 += cL * w0 * gg2;
-          L3 += cL * w1 * gg0, L4 += cL * w1 * gg1, L5 += cL * w1 * gg2;
-          L6 += cL * w2 * gg0, L7 += cL * w2 * gg1, L8 += cL * w2 * gg2;
-          const double mm = mj * mi;
-          o0[k] = mm * Ag0, o1[k] = mm * Ag1, o2[k] = mm * Ag2;
-          od[k] = mi * vg;
-          ou[k] = -0.5 * mi * vAg;
-          v0[k] = w0, v1[k] = w1, v2[k] = w2;
-          g0[k] = gg0, g1[k] = gg1, g2[k] = gg2;
-        }
-        // scatter of the j side
-        for (int k = 0; k < n; ++k) {
-          const int j = jb[k];
-          if (!(NEWTON || j < nlocal)) continue;
-          double *__restrict aj = acc + (size_t) j * NACC;
-          aj[AF] -= o0[k];
-          aj[AF + 1] -= o1[k];
-          aj[AF + 2] -= o2[k];
-          aj[ADRHO] += od[k];
-          aj[ADU] += ou[k];
-          const double c0 = -mrhoi * v0[k], c1 = -mrhoi * v1[k], c2 = -mrhoi * v2[k];
-          aj[AL] += c0 * g0[k], aj[AL + 1] += c0 * g1[k], aj[AL + 2] += c0 * g2[k];
-          aj[AL + 3] += c1 * g0[k], aj[AL + 4] += c1 * g1[k], aj[AL + 5] += c1 * g2[k];
-          aj[AL + 6] += c2 * g0[k], aj[AL + 7] += c2 * g1[k], aj[AL + 8] += c2 * g2[k];
+        // the i side, summed over the lanes (force = m a: init_style insists on
+        // units where ftm2v = 1)
+        double *ai = acc + (std::size_t) A * NACC * W;
+        for (int k = 0; k < NACC; ++k) {
+          double sum = 0.0;
+          for (int l = 0; l < W; ++l) sum += ia[k][l];
+          ai[k * W + a] += (k < ADRHO ? mi : 1.0) * sum;
         }
       }
-      double *__restrict ai = acc + (size_t) i * NACC;
-      ai[AF] += mi * a0;
-      ai[AF + 1] += mi * a1;
-      ai[AF + 2] += mi * a2;
-      ai[ADRHO] += drhoi;
-      ai[ADU] += dui;
-      ai[AL] += L0, ai[AL + 1] += L1, ai[AL + 2] += L2, ai[AL + 3] += L3, ai[AL + 4] += L4;
-      ai[AL + 5] += L5, ai[AL + 6] += L6, ai[AL + 7] += L7, ai[AL + 8] += L8;
     }
-    cnt.cut = ncut;
-    cnt.kernel = nkernel;
+    cnt.cut += (double) ncut;
+    cnt.kernel += (double) nkernel;
   }
 
 }    // namespace pairkernel

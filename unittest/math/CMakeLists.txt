@@ -21,9 +21,9 @@ include(GoogleTest)
 
 get_filename_component(ASPHTRIBO_MATH_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../../src/ASPH-TRIBO ABSOLUTE)
 
-add_executable(test_asph_math test_kernel.cpp test_tensor.cpp)
+add_executable(test_asph_math test_kernel.cpp test_tensor.cpp test_vexp.cpp)
 target_include_directories(test_asph_math PRIVATE ${ASPHTRIBO_MATH_INCLUDE})
 target_link_libraries(test_asph_math PRIVATE Eigen3::Eigen GTest::gtest_main)
 target_compile_features(test_asph_math PRIVATE cxx_std_17)
-target_compile_options(test_asph_math PRIVATE -Wall -Wextra)
+target_compile_options(test_asph_math PRIVATE -Wall -Wextra -fopenmp-simd)
 gtest_discover_tests(test_asph_math TEST_PREFIX "math." DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,62 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   ASPH-TRIBO: exp(x) for x <= 0, written so that GCC vectorises it.
+
+   The pair kernel needs two exps per pair. glibc's vector exp (libmvec) is only
+   used under -ffast-math, and a call to the scalar exp stops a loop from being
+   vectorised, so the kernel uses this one: x = k ln2 + r with |r| <= ln2/2, exp(r)
+   by its Taylor polynomial of degree 13 (remainder < 5e-18 relative), 2^k made by
+   putting k + 1023 into the exponent field (no branches, no int conversion: the
+   magic constant 1.5 * 2^52 leaves k + 1023 in the low mantissa bits).
+   Inputs below -708 are clamped to -708 (exp(-708) = 3.3e-308, the kernel is then
+   long since zero); inputs above 0 are not supported (the kernel never needs them).
+   Accuracy (unittest/math/test_vexp.cpp): within 2.5 ulp of std::exp on [-708, 0].
+------------------------------------------------------------------------- */
+
+#ifndef ASPHTRIBO_VEXP_H
+#define ASPHTRIBO_VEXP_H
+
+#include <cstdint>
+#include <cstring>
+
+namespace asphtribo {
+namespace math {
+
+  inline double exp_nonpos(double x)
+  {
+    constexpr double LOG2E = 1.4426950408889634074;
+    constexpr double LN2_HI = 6.93147180369123816490e-01;    // 0x3fe62e42fee00000
+    constexpr double LN2_LO = 1.90821492927058770002e-10;
+    constexpr double MAGIC = 6755399441055744.0;               // 1.5 * 2^52
+    x = x < -708.0 ? -708.0 : x;
+    const double kd = (x * LOG2E + MAGIC) - MAGIC;    // nearest integer to x/ln2
+    const double r = (x - kd * LN2_HI) - kd * LN2_LO;
+    // Horner, 1/n! for n = 13 ... 0
+    double p = 1.6059043836821614599e-10;
+    p = p * r + 2.0876756987868098979e-09;
+    p = p * r + 2.5052108385441718775e-08;
+    p = p * r + 2.7557319223985890653e-07;
+    p = p * r + 2.7557319223985890653e-06;
+    p = p * r + 2.4801587301587301587e-05;
+    p = p * r + 1.9841269841269841270e-04;
+    p = p * r + 1.3888888888888888889e-03;
+    p = p * r + 8.3333333333333333333e-03;
+    p = p * r + 4.1666666666666666667e-02;
+    p = p * r + 1.6666666666666666667e-01;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    // 2^kd: kd + 1023 in [1, 1023] lands in the low bits of m; << 52 moves it into
+    // the exponent field and shifts the magic's own bits out
+    const double m = kd + (MAGIC + 1023.0);
+    std::uint64_t bits;
+    std::memcpy(&bits, &m, sizeof bits);
+    bits <<= 52;
+    double s;
+    std::memcpy(&s, &bits, sizeof s);
+    return p * s;
+  }
+
+}    // namespace math
+}    // namespace asphtribo
+
+#endif

@@ -1,0 +1,56 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   ASPH-TRIBO: the cluster-pair list of pair_style asph (pair_asph_kernel.h).
+
+   Built whenever LAMMPS re-neighbours (atoms are re-ordered and the ghosts
+   rebuilt then), from the atoms' positions alone; pair_style asph requests no
+   LAMMPS neighbour list. The atoms of each type, owned and ghost separately, are
+   cut into compact clusters of W atoms by recursive bisection along the longest
+   extent (the last cluster of each set padded). A pair of clusters is listed when their bounding boxes are
+   closer than the type pair's cutoff + the neighbour skin, so every atom pair
+   within the cutoff stays covered until the next re-neighbouring, as with a
+   LAMMPS list (atoms move less than skin/2 in between). Each pair of clusters
+   once: for owned A the list holds A itself, owned B > A and ghost B; with
+   newton on, a ghost B wholly below A in x is left out (the other rank computes
+   those pairs) and one whose x range overlaps A's is marked for the per-lane
+   rule. Like LAMMPS' own rule this assumes the image of a ghost has exactly the
+   opposite separation on the other rank (orthogonal or triclinic boxes alike).
+------------------------------------------------------------------------- */
+
+#ifndef ASPHTRIBO_PAIR_ASPH_CLUSTER_H
+#define ASPHTRIBO_PAIR_ASPH_CLUSTER_H
+
+#include "pair_asph_kernel.h"
+
+#include <vector>
+
+namespace asphtribo {
+namespace pairkernel {
+
+  class ClusterList {
+   public:
+    // x, type: LAMMPS' arrays (nall atoms, the first nlocal owned); typeflag[t]:
+    // type t takes part; interact[ti][tj], cut[ti][tj]: the type pairs of the style;
+    // newton: newton_pair (on: each owned-ghost pair on one rank only, by the rule
+    // of pair_asph_kernel.h)
+    void build(const double *const *x, const int *type, int nlocal, int nall,
+               const int *typeflag, int *const *interact, const double *const *cut, double skin,
+               int newton);
+
+    int nclocal = 0, nclus = 0;     // owned clusters [0, nclocal), then ghost ones
+    std::vector<int> perm;          // nclus x W: atom index of each lane, -1 = padding
+    std::vector<int> ctype, nvalid; // per cluster
+    std::vector<int> first, jc;     // CSR over owned clusters: their j clusters
+    std::vector<unsigned char> jrule;    // per jc entry: the ghost rule per lane
+    double lane_fill() const;       // real atoms / lanes
+  };
+
+  // the vectorised loop (pair_asph_kernel.h) compiled for AVX-512, AVX2 + FMA and the
+  // baseline, picked by the CPU's features, or by $ASPHTRIBO_ISA = avx512|avx2|baseline
+  void run_cluster_loop(int newton, int paper, const Setup &s, int lo, int hi, double *acc,
+                        Counts &cnt);
+  const char *cluster_loop_isa();    // "avx512", "avx2" or "baseline"
+
+}    // namespace pairkernel
+}    // namespace asphtribo
+
+#endif
