@@ -142,6 +142,7 @@ void PairASPH::build_clusters()
   clist_ncalls = neighbor->ncalls;
   clist_nlocal = nlocal;
   clist_nall = nall;
+  cbox.resize((size_t) 6 * clist->nclus);
   const size_t need = (size_t) clist->nclus * pk::NF * pk::W;
   if (need > cdata_size) {
     memory->sfree(cdata);
@@ -202,13 +203,19 @@ void PairASPH::compute(int eflag, int vflag)
 #endif
   for (int c = 0; c < cl.nclus; ++c) {
     double *blk = cdata + (size_t) c * pk::NF * pk::W;
+    double *bx = cbox.data() + (size_t) 6 * c;
     for (int l = 0; l < pk::W; ++l) {
       const int i = cl.perm[(size_t) c * pk::W + l];
-      if (i < 0)
+      if (i < 0) {
         pk::pack_pad(blk, l);
-      else
-        pk::pack_atom(blk, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i],
-                      rho[i], mass[type[i]]);
+        continue;
+      }
+      pk::pack_atom(blk, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i],
+                    rho[i], mass[type[i]]);
+      for (int a = 0; a < 3; ++a) {
+        bx[a] = l ? std::fmin(bx[a], x[i][a]) : x[i][a];
+        bx[3 + a] = l ? std::fmax(bx[3 + a], x[i][a]) : x[i][a];
+      }
     }
   }
 
@@ -224,6 +231,7 @@ void PairASPH::compute(int eflag, int vflag)
   ks.first = cl.first.data();
   ks.jc = cl.jc.data();
   ks.jrule = cl.jrule.data();
+  ks.cbox = cbox.data();
   ks.perm = cl.perm.data();
   ks.cutsq = cutsq;
   ks.nclocal = cl.nclocal;

@@ -100,6 +100,7 @@ namespace pairkernel {
     const int *nvalid;       // real atoms of each cluster (they come first)
     const int *first, *jc;   // CSR: j clusters of local cluster A
     const unsigned char *jrule;    // per jc entry: 1 = test the ghost rule per lane
+    const double *cbox;      // per cluster: bounding box of this step, lo xyz, hi xyz
     const int *perm;         // lane -> atom index (-1: padding)
     double **cutsq;
     int nclocal;             // clusters [0, nclocal) hold owned atoms
@@ -164,6 +165,16 @@ namespace pairkernel {
           // the self pair's upper triangle, compared in doubles: an int lane test
           // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
           const double lmin = self ? a + 0.5 : -1.0;
+          // skip an i atom that no lane of B can reach (the bounding box is this
+          // step's), or, under the ghost rule, that lies above all of B in x
+          {
+            const double *bx = s.cbox + (std::size_t) 6 * B;
+            const double d0 = std::fmax(0.0, std::fmax(bx[0] - xi0, xi0 - bx[3]));
+            const double d1 = std::fmax(0.0, std::fmax(bx[1] - xi1, xi1 - bx[4]));
+            const double d2 = std::fmax(0.0, std::fmax(bx[2] - xi2, xi2 - bx[5]));
+            if (!(d0 * d0 + d1 * d1 + d2 * d2 < cs)) continue;
+            if (rule && xi0 > bx[3]) continue;
+          }
 
 #pragma omp simd reduction(+ : ncut, nkernel)
           for (int l = 0; l < nl; ++l) {
