@@ -31,7 +31,7 @@ LA, LB, LC, MASS, RHO = 0.7374, 0.7374, 0.7373, 1.061, 2.648
 SHEAR = 4.691e7
 
 
-def env_clean(threads=None):
+def env_clean(threads=None, isa=None):
     keep = ("OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM",
             "OMPI_MCA_rmaps_base_oversubscribe")
     env = {k: v for k, v in os.environ.items()
@@ -39,10 +39,13 @@ def env_clean(threads=None):
     env.pop("OMP_NUM_THREADS", None)
     if threads:
         env["OMP_NUM_THREADS"] = str(threads)
+    env.pop("ASPHTRIBO_ISA", None)
+    if isa:
+        env["ASPHTRIBO_ISA"] = isa    # the vector loop of pair asph (pair_asph_cluster.cpp)
     return env
 
 
-def run_lmp(lmp, script, workdir, name, np_=1, threads=None, timeout=3600):
+def run_lmp(lmp, script, workdir, name, np_=1, threads=None, timeout=3600, isa=None):
     """Run an input; returns (log text, max RSS of the process in MiB, wall s); the CPU
     time (user + sys, the process and its children, so all ranks and threads) of the
     last call is in run_lmp.cpu."""
@@ -54,7 +57,7 @@ def run_lmp(lmp, script, workdir, name, np_=1, threads=None, timeout=3600):
     if np_ > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_)] + cmd
     t0 = time.time()
-    p = subprocess.Popen(cmd, cwd=workdir, env=env_clean(threads), stdout=subprocess.PIPE,
+    p = subprocess.Popen(cmd, cwd=workdir, env=env_clean(threads, isa), stdout=subprocess.PIPE,
                          stderr=subprocess.STDOUT)
     out = p.stdout.read().decode(errors="replace")
     _, status, ru = os.wait4(p.pid, 0)
@@ -181,21 +184,28 @@ timestep 1e-6
     raise ValueError(style)
 
 
-def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=()):
+def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=(), isas=()):
     geo = (24, 24, 10) if quick else (40, 40, 10)
     cuts = (8.0,) if quick else (8.0, 16.0)
     pos, box = slab_positions(*geo)
-    styles = [("asph", plugin)] + [("asph[%s]" % os.path.basename(p), p) for p in extra_plugins] \
-        + [("sph", None), ("ulsph", None)]
+    # (label, plugin, ISA of pair asph's vector loop: None = the widest the CPU has)
+    styles = [("asph", plugin, None)] + [("asph{%s}" % i, plugin, i) for i in isas] \
+        + [("asph[%s]" % os.path.basename(p), p, None) for p in extra_plugins] \
+        + [("sph", None, None), ("ulsph", None, None)]
+    lanes = {}
     npairs = {c: count_pairs(pos, box, c) for c in cuts}
     best = {}
     for rep in range(reps):
         for cut in cuts:
-            for label, plug in styles:
-                style = label.split("[")[0]
+            for label, plug, isa in styles:
+                style = re.split(r"[\[{]", label)[0]
                 name = "pair_%s_%g_%d" % (re.sub(r"\W", "", label), cut, rep)
                 text, rss, _ = run_lmp(lmp, pair_input(style, geo, cut, plug, PAIR_STEPS), work,
-                                       name)
+                                       name, isa=isa)
+                m = re.search(r"(\S+)% of the lanes evaluated hold a pair within the cutoff; "
+                              r"vector loop: (\w+)", text)
+                if m:
+                    lanes[(label, cut)] = (float(m.group(1)), m.group(2))
                 t = timing(text, "Pair") / PAIR_STEPS
                 if style == "asph":    # cross-check of the pair count with the pair's own
                     m = re.search(r"mean neighbours per atom: (\S+) within", text)
@@ -210,19 +220,25 @@ def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=()):
           % ((len(pos),) + geo))
     print("ns per pair within the cutoff (pairs counted with numpy over the periodic images);"
           " min over %d interleaved reps of %d steps\n" % (reps, PAIR_STEPS))
-    print("| pair style | cutoff um | pairs | s/step | ns/pair | / sph/idealgas | / smd/ulsph |")
-    print("|---|---|---|---|---|---|---|")
+    print("| pair style | cutoff um | pairs | s/step | ns/pair | / sph/idealgas | / smd/ulsph "
+          "| asph: vector loop, lanes used |")
+    print("|---|---|---|---|---|---|---|---|")
     rows = {}
     for cut in cuts:
-        for label, _ in styles:
+        for label, _, _ in styles:
             t = best[(label, cut)]
             ns = t / npairs[cut] * 1e9
             rows[(label, cut)] = ns
-        for label, _ in styles:
+        for label, _, _ in styles:
             ns = rows[(label, cut)]
-            print("| %s | %g | %.4g | %.3f | %.2f | %.2f | %.2f |" %
+            ln = lanes.get((label, cut))
+            print("| %s | %g | %.4g | %.3f | %.2f | %.2f | %.2f | %s |" %
                   (label, cut, npairs[cut], best[(label, cut)], ns,
-                   ns / rows[("sph", cut)], ns / rows[("ulsph", cut)]))
+                   ns / rows[("sph", cut)], ns / rows[("ulsph", cut)],
+                   "%s, %.1f %%" % (ln[1], ln[0]) if ln else ""))
+    print("\n(asph{ISA}: the same plugin with ASPHTRIBO_ISA=ISA, the loop compiled for that "
+          "instruction set; lanes used: the share of the vector lanes evaluated that hold a "
+          "pair within the cutoff, from the pair's log)")
     return rows
 
 
@@ -250,8 +266,8 @@ include {base}.groups
 asph_shape all 0.2 0.2 0.05 0 0 0 u 0
 neighbor 0.3 bin
 neigh_modify delay 0 every 1 check yes one 30000 page 600000
-pair_style hybrid/overlay asph file {pot} zero 1.5
-pair_coeff * * zero
+pair_style hybrid asph file {pot}
+pair_coeff 1*3 4*5 none
 pair_coeff 1*3 1*3 asph {cut}
 pair_coeff 4*5 4*5 asph {cut}
 fix int mobile asph cfl 0.3
@@ -259,7 +275,7 @@ velocity slider set 50 0 0
 thermo_style custom step dt time
 thermo {steps}
 run {steps}
-# one more step with a forced neighbour-list build, for the build's cost
+# one more step with a forced re-neighbouring, for the cost of pair asph's cluster list
 neigh_modify every 1 delay 0 check no
 run 1
 """
@@ -280,8 +296,9 @@ def bench_paper(lmp, plugin, work, quick, reps):
             first = "Loop time of" + first
             loop, n = loop_time(first)
             dt = float(re.findall(r"^\s*%d\s+(\S+)\s+\S+\s*$" % n, text, re.M)[0])
+            loop2, _ = loop_time("Loop time of" + second)
             r = dict(step=loop / n, pair=timing(first, "Pair") / n,
-                     neigh=timing(second, "Neigh"), comm=timing(first, "Comm") / n,
+                     neigh=max(0.0, loop2 - loop / n), comm=timing(first, "Comm") / n,
                      mem=rank_memory(text), rss=rss, dt=dt, cpu=run_lmp.cpu, wall=wall)
             if label not in res or r["step"] < res[label]["step"]:
                 res[label] = r
@@ -289,7 +306,7 @@ def bench_paper(lmp, plugin, work, quick, reps):
     print("\n## %s smooth system: %d particles, G = (0.2, 0.2, 0.05), cutoff 17.2 um, "
           "%d steps, min over %d interleaved reps" %
           ("Quick (small)" if quick else "Paper-size", natoms, steps, reps))
-    print("\n| case | s/step | pair s/step | one neighbour build s | comm s/step | "
+    print("\n| case | s/step | pair s/step | one re-neighbouring s | comm s/step | "
           "rank memory MiB | max RSS MiB | speed-up | CPU s (whole run) | CPU 1 / CPU N |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for label, _, _ in cases:
@@ -297,6 +314,9 @@ def bench_paper(lmp, plugin, work, quick, reps):
         print("| %s | %.3f | %.3f | %.3f | %.3f | %.0f | %.0f | %.2f | %.1f | %.2f |" %
               (label, r["step"], r["pair"], r["neigh"], r["comm"], r["mem"], r["rss"],
                one["step"] / r["step"], r["cpu"], one["cpu"] / r["cpu"]))
+    print("\n(one re-neighbouring: the step with a forced rebuild minus a plain step: LAMMPS' "
+          "binning and exchange and pair asph's cluster list; pair asph requests no LAMMPS "
+          "neighbour list, and the cross pairs are 'none', so LAMMPS builds none.)")
     print("\n(CPU 1 / CPU N: the work of the 1-rank run over that of the N-way run, all "
           "processes and threads; 1 = no parallel overhead, so an idle machine would give "
           "about N x that speed-up. MPI and OpenMP spin while they wait, which counts as "
@@ -320,6 +340,9 @@ def main():
     ap.add_argument("--compare-plugin", action="append", default=[],
                     help="another asphtriboplugin.so to time beside (e.g. an older build)")
     ap.add_argument("--out", help="work directory (default: a new one under /tmp)")
+    ap.add_argument("--isa", default="avx2,baseline",
+                    help="extra pair-cost rows of asph with its vector loop for these "
+                    "instruction sets (comma list of avx2, baseline; '' for none)")
     a = ap.parse_args()
     build = os.path.abspath(a.build)
     plugin = os.path.join(build, "asphtriboplugin.so")
@@ -336,7 +359,8 @@ def main():
           "cores: %d, load average at start: %.2f %.2f %.2f" %
           ("quick" if a.quick else "full", lmp, plugin, work, os.cpu_count(), *load))
     if "pair" not in skip:
-        bench_pair(lmp, plugin, work, a.quick, reps, a.compare_plugin)
+        bench_pair(lmp, plugin, work, a.quick, reps, a.compare_plugin,
+                   [i for i in a.isa.split(",") if i])
     if "paper" not in skip:
         bench_paper(lmp, plugin, work, a.quick, reps)
     print("\nload average at end: %.2f %.2f %.2f" % os.getloadavg())
