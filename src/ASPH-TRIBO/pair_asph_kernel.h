@@ -195,7 +195,7 @@ namespace pairkernel {
             const double mj1 = mj[3 * W + l] * x0 + mj[W + l] * x1 + mj[5 * W + l] * x2;
             const double mj2 = mj[4 * W + l] * x0 + mj[5 * W + l] * x1 + mj[2 * W + l] * x2;
             const double e2j = x0 * mj0 + x1 * mj1 + x2 * mj2;
-            const bool ini = m & !(e2i > ec2), inj = m & !(e2j > ec2);
+            const bool ini = m & (e2i <= ec2), inj = m & (e2j <= ec2);    // ordered: SSE2 has no vector "unordered >="
             ncut += m ? wcount : 0;
             nkernel += (ini | inj) ? wcount : 0;
             // gradW = -4 alpha W |eta|^2 G^T G r on each side (kernel_side of asph_math.h)
