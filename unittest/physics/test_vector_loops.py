@@ -1,0 +1,145 @@
+"""pair_style asph's cluster-pair loop (pair_asph_cluster.h, pair_asph_kernel.h) in a
+small fully periodic box whose cutoff reaches over several periodic images, against
+the numpy transcription of test_pair_reference.py summed over the images: every
+ordered pair (i, image of j) within the cutoff once, self-images included. Run for
+each vector loop the CPU has (AVX-512, AVX2, baseline; ASPHTRIBO_ISA) and for
+newton on and off.
+
+Catches: an owned-ghost pair computed on both sides or on neither (the per-lane rule
+or its per-cluster shortcut, e.g. a reversed comparison: errors of order 1), the
+self pair of a cluster counted twice or not at all, a lane of a partly filled cluster
+that adds something, a pair dropped by the bounding-box tests, a loop compiled for
+one instruction set that differs from the others, the dispatch ignoring
+ASPHTRIBO_ISA."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+from asph_testutil import run_python
+from test_pair_reference import MASSES, reference
+
+BOX, CUT, N = 3.0, 4.2, 21    # 21 atoms: two full clusters of 8 and one of 5
+
+
+def cpu_flags():
+    with open("/proc/cpuinfo") as f:
+        for line in f:
+            if line.startswith("flags"):
+                return set(line.split(":")[1].split())
+    return set()
+
+
+FLAGS = cpu_flags()
+ISAS = [i for i, ok in [("avx512", "avx512f" in FLAGS),
+                        ("avx2", "avx2" in FLAGS and "fma" in FLAGS),
+                        ("baseline", True)] if ok]
+
+
+def system(seed=11):
+    rng = np.random.default_rng(seed)
+    x = rng.uniform(0, BOX, (N, 3))
+    G = []
+    for _ in range(N):
+        Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        G.append(Q @ np.diag(rng.uniform(0.6, 1.2, 3)) @ Q.T)
+    S = rng.normal(0, 3.0, (N, 6))
+    S[:, :3] -= S[:, :3].mean(1, keepdims=True)
+    return dict(x=x, types=[1 + k % 2 for k in range(N)], v=rng.normal(0, 2.0, (N, 3)),
+                rho=rng.uniform(1, 2, N), u=rng.uniform(1, 5, N), G=np.array(G), S=S)
+
+
+def reference_periodic(c):
+    """Sum the free-space reference over images: atom i against every image of j."""
+    m = np.array([MASSES[t] for t in c["types"]])
+    n = int(np.ceil(CUT / BOX))    # |x_i - x_j| < BOX: |shift| < BOX + CUT
+    f, drho, du, L = np.zeros((N, 3)), np.zeros(N), np.zeros(N), np.zeros((N, 9))
+    for i in range(N):
+        for sx in range(-n, n + 1):
+            for sy in range(-n, n + 1):
+                for sz in range(-n, n + 1):
+                    shift = BOX * np.array([sx, sy, sz])
+                    for j in range(N):
+                        if i == j and not (sx or sy or sz):
+                            continue
+                        if np.linalg.norm(c["x"][i] - c["x"][j] - shift) >= CUT:
+                            continue
+                        k = [i, j]
+                        ref = reference(np.array([c["x"][i], c["x"][j] + shift]), c["v"][k],
+                                        m[k], c["rho"][k], c["u"][k], c["G"][k], c["S"][k])
+                        f[i] += ref[0][0]
+                        drho[i] += ref[1][0]
+                        du[i] += ref[2][0]
+                        L[i] += ref[3][0].reshape(9)
+    return dict(f=f, drho=drho, du=du, L=L)
+
+
+CHILD = """
+import json, os, re
+os.environ["ASPHTRIBO_ISA"] = {isa!r}    # read when the plugin is loaded
+import numpy as np
+import asphtribo
+from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
+c = json.load(open("system.json"))
+lmp = asphtribo.lammps(cmdargs=["-log", "log.child", "-screen", "none", "-nocite"])
+lmp.commands_string('''units micro
+atom_style asph
+atom_modify map array
+boundary p p p
+newton {newton}
+comm_modify vel yes
+region box block 0 {box} 0 {box} 0 {box}
+create_box 2 box
+mass 1 {m1}
+mass 2 {m2}
+pair_style asph alpha_W 0.1 h_cr 1.4 alpha_Pi 2 beta_Pi 5 eps 0.01 shear 30
+pair_coeff * * {cut}
+fix int all asph
+''')
+for t, p in zip(c["types"], c["x"]):
+    lmp.command("create_atoms %d single %r %r %r units box" % (t, p[0], p[1], p[2]))
+ids = np.array(lmp.numpy.extract_atom("id")) - 1
+for name, key in [("v", "v"), ("rho", "rho"), ("esph", "u"), ("smd_stress", "S")]:
+    lmp.numpy.extract_atom(name)[:] = np.array(c[key])[ids]
+lmp.numpy.extract_atom("smd_data_9")[:] = np.array(c["G"])[ids].reshape(-1, 9)
+lmp.command("run 0")
+order = np.argsort(np.array(lmp.numpy.extract_atom("id")))
+get = lambda name: np.array(lmp.numpy.extract_atom(name))[order].tolist()
+L = np.array(lmp.numpy.extract_fix("int", LMP_STYLE_ATOM, LMP_TYPE_ARRAY))[order].tolist()
+out = dict(f=get("f"), drho=get("drho"), du=get("desph"), L=L)
+lmp.close()
+out["isa"] = re.search(r"vector loop: (\\w+)", open("log.child").read()).group(1)
+json.dump(out, open("out.json", "w"))
+"""
+
+
+@pytest.fixture(scope="module")
+def sys_ref():
+    c = system()
+    return c, reference_periodic(c)
+
+
+def run_child(c, isa, newton, tmp_path):
+    with open(tmp_path / "system.json", "w") as f:
+        json.dump({k: np.asarray(v).tolist() for k, v in c.items()}, f)
+    p = run_python(CHILD.format(isa=isa, newton=newton, box=BOX, cut=CUT, m1=MASSES[1],
+                                m2=MASSES[2]), cwd=str(tmp_path))
+    assert p.returncode == 0, p.out[-3000:]
+    with open(tmp_path / "out.json") as f:
+        return json.load(f)
+
+
+@pytest.mark.parametrize("newton", ["on", "off"])
+@pytest.mark.parametrize("isa", ISAS)
+def test_loop_matches_image_sum(sys_ref, isa, newton, tmp_path):
+    c, ref = sys_ref
+    # the cutoff reaches beyond the box: self-images and several images of each pair
+    assert CUT > BOX
+    got = run_child(c, isa, newton, tmp_path)
+    assert got["isa"] == isa
+    for name in ("f", "drho", "du", "L"):
+        err = np.abs(np.array(got[name]) - ref[name]).max() / np.abs(ref[name]).max()
+        print(f"{isa} newton {newton} {name}: relative error {err:.3g}")
+        assert err < 1e-12, name
