@@ -139,29 +139,35 @@ namespace pairkernel {
       const double *cutsqa = s.cutsq[s.ctype[A]];
       const int qb = s.first[A], qe = s.first[A + 1];
       const int na = s.nvalid[A];
-      for (int a = 0; a < na; ++a) {
-        const double xi0 = pa[X * W + a], xi1 = pa[(X + 1) * W + a], xi2 = pa[(X + 2) * W + a];
-        const double vi0 = pa[V * W + a], vi1 = pa[(V + 1) * W + a], vi2 = pa[(V + 2) * W + a];
-        const double mi = pa[M * W + a], irhoi = pa[IRHO * W + a], ci = pa[C * W + a];
-        const double mrhoi = pa[MRHO * W + a], wni = pa[WN * W + a];
-        const double Mi0 = pa[GG * W + a], Mi1 = pa[(GG + 1) * W + a], Mi2 = pa[(GG + 2) * W + a],
-                     Mi3 = pa[(GG + 3) * W + a], Mi4 = pa[(GG + 4) * W + a],
-                     Mi5 = pa[(GG + 5) * W + a];
-        double Gi[9], sri[6];
-        for (int k = 0; k < 9; ++k) Gi[k] = pa[(G + k) * W + a];
-        for (int k = 0; k < 6; ++k) sri[k] = pa[(SR + k) * W + a];
-        alignas(64) double ia[NACC][W];
+      // i-side sums of each atom of A, per lane: the atoms of A run over one j
+      // cluster after the other, so each j block is read from memory once per A
+      // (with the paper's kernel the j blocks of one atom do not fit in L2)
+      alignas(64) double ia[W][NACC][W];
+      for (int a = 0; a < W; ++a)
         for (int k = 0; k < NACC; ++k)
-          for (int l = 0; l < W; ++l) ia[k][l] = 0.0;
+          for (int l = 0; l < W; ++l) ia[a][k][l] = 0.0;
 
-        for (int q = qb; q < qe; ++q) {
-          const int B = s.jc[q];
-          const double *__restrict pb = s.cdata + (std::size_t) B * NF * W;
-          double *__restrict ab = acc + (std::size_t) B * NACC * W;
-          const double cs = cutsqa[s.ctype[B]];
-          const bool self = B == A, ghost = B >= s.nclocal;
-          const bool rule = NEWTON && s.jrule[q];    // the per-lane rule for ghosts
-          const long long wcount = (NEWTON || !ghost) ? 2 : 1;
+      for (int q = qb; q < qe; ++q) {
+        const int B = s.jc[q];
+        const double *__restrict pb = s.cdata + (std::size_t) B * NF * W;
+        double *__restrict ab = acc + (std::size_t) B * NACC * W;
+        const double cs = cutsqa[s.ctype[B]];
+        const bool self = B == A, ghost = B >= s.nclocal;
+        const bool rule = NEWTON && s.jrule[q];    // the per-lane rule for ghosts
+        const long long wcount = (NEWTON || !ghost) ? 2 : 1;
+
+        for (int a = 0; a < na; ++a) {
+          const double xi0 = pa[X * W + a], xi1 = pa[(X + 1) * W + a], xi2 = pa[(X + 2) * W + a];
+          const double vi0 = pa[V * W + a], vi1 = pa[(V + 1) * W + a], vi2 = pa[(V + 2) * W + a];
+          const double mi = pa[M * W + a], irhoi = pa[IRHO * W + a], ci = pa[C * W + a];
+          const double mrhoi = pa[MRHO * W + a], wni = pa[WN * W + a];
+          const double Mi0 = pa[GG * W + a], Mi1 = pa[(GG + 1) * W + a],
+                       Mi2 = pa[(GG + 2) * W + a], Mi3 = pa[(GG + 3) * W + a],
+                       Mi4 = pa[(GG + 4) * W + a], Mi5 = pa[(GG + 5) * W + a];
+          double Gi[9], sri[6];
+          for (int k = 0; k < 9; ++k) Gi[k] = pa[(G + k) * W + a];
+          for (int k = 0; k < 6; ++k) sri[k] = pa[(SR + k) * W + a];
+          double(&ib)[NACC][W] = ia[a];
           // the self pair's upper triangle, compared in doubles: an int lane test
           // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
           const double lmin = self ? a + 0.5 : -1.0;
@@ -238,17 +244,17 @@ namespace pairkernel {
             const double Ag2 = Axz * gg0 + Ayz * gg1 + Azz * gg2;
             const double vAg = w0 * Ag0 + w1 * Ag1 + w2 * Ag2;
             // i side: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
-            ia[AF][l] += mjm * Ag0;
-            ia[AF + 1][l] += mjm * Ag1;
-            ia[AF + 2][l] += mjm * Ag2;
-            ia[ADRHO][l] += mjm * vg;
-            ia[ADU][l] += -0.5 * mjm * vAg;
+            ib[AF][l] += mjm * Ag0;
+            ib[AF + 1][l] += mjm * Ag1;
+            ib[AF + 2][l] += mjm * Ag2;
+            ib[ADRHO][l] += mjm * vg;
+            ib[ADU][l] += -0.5 * mjm * vAg;
             const double cL = -pb[MRHO * W + l];
-            ia[AL][l] += cL * w0 * gg0, ia[AL + 1][l] += cL * w0 * gg1;
-            ia[AL + 2][l] += cL * w0 * gg2, ia[AL + 3][l] += cL * w1 * gg0;
-            ia[AL + 4][l] += cL * w1 * gg1, ia[AL + 5][l] += cL * w1 * gg2;
-            ia[AL + 6][l] += cL * w2 * gg0, ia[AL + 7][l] += cL * w2 * gg1;
-            ia[AL + 8][l] += cL * w2 * gg2;
+            ib[AL][l] += cL * w0 * gg0, ib[AL + 1][l] += cL * w0 * gg1;
+            ib[AL + 2][l] += cL * w0 * gg2, ib[AL + 3][l] += cL * w1 * gg0;
+            ib[AL + 4][l] += cL * w1 * gg1, ib[AL + 5][l] += cL * w1 * gg2;
+            ib[AL + 6][l] += cL * w2 * gg0, ib[AL + 7][l] += cL * w2 * gg1;
+            ib[AL + 8][l] += cL * w2 * gg2;
             // j side (masked lanes add zeros; a ghost j without newton gets nothing,
             // its own rank computes the pair again)
             const double mm = mjm * mi;
@@ -278,12 +284,15 @@ namespace pairkernel {
                                  tr0[l], tr1[l], tr2[l]);
           }
         }
-        // the i side, summed over the lanes (force = m a: init_style insists on
-        // units where ftm2v = 1)
-        double *ai = acc + (std::size_t) A * NACC * W;
+      }
+      // the i side, summed over the lanes (force = m a: init_style insists on units
+      // where ftm2v = 1)
+      double *ai = acc + (std::size_t) A * NACC * W;
+      for (int a = 0; a < na; ++a) {
+        const double mi = pa[M * W + a];
         for (int k = 0; k < NACC; ++k) {
           double sum = 0.0;
-          for (int l = 0; l < W; ++l) sum += ia[k][l];
+          for (int l = 0; l < W; ++l) sum += ia[a][k][l];
           ai[k * W + a] += (k < ADRHO ? mi : 1.0) * sum;
         }
       }
