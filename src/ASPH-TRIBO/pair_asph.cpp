@@ -245,9 +245,9 @@ void PairASPH::compute(int eflag, int vflag)
   const size_t stride = (size_t) cl.nclus * pk::NACC * pk::W;
   grow_thread_buffers(nth, stride);
 
-  // the owned clusters in chunks handed out dynamically (the machine may be shared):
-  // which thread's buffer gets a contribution varies, so threaded results vary
-  // between runs at round-off (serial: fixed order)
+  // the owned clusters in chunks dealt out round-robin: a fixed assignment, so a run
+  // with the same thread count repeats bit for bit (results differ from another thread
+  // count at round-off, like another rank count)
   const int chunk = 4;
   const int nchunk = (cl.nclocal + chunk - 1) / chunk;
 
@@ -265,7 +265,7 @@ void PairASPH::compute(int eflag, int vflag)
     std::fill(acc, acc + stride, 0.0);
     const int paper = par.visc == pp::VISC_PAPER;
 #if defined(_OPENMP)
-#pragma omp for schedule(dynamic) nowait
+#pragma omp for schedule(static, 1) nowait
 #endif
     for (int c = 0; c < nchunk; ++c) {
       const int lo = c * chunk, hi = std::min(cl.nclocal, lo + chunk);
