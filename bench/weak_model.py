@@ -6,7 +6,7 @@
 Each rank owns a square column a x a of the slab (thickness T, the whole of it: LAMMPS
 splits a thin slab in x and y only) with N local particles; the system grows with the
 rank count P (weak scaling), so a is fixed. Per step and rank:
-  pair time   = N * (pairs per particle) * ns/pair   (half list, newton on)
+  pair time   = N * (pairs per particle) * ns/pair   (each pair once, newton on)
   ghosts      = particles within rc + skin of the column: ((a + 2 rc')^2 - a^2) T / V_cell
   comm bytes  = ghosts * (26 doubles forward: x v vest rho u G S ... + 14 reverse: f drho du L)
   messages    = 4 directions x ceil(rc'/a) swaps, forward and reverse, each a latency
@@ -23,7 +23,7 @@ T = 10 * 0.7373                     # paper slab: 10 layers
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("--ns-per-pair", type=float, default=70.0, help="measured pair cost (bench/run.py)")
+    ap.add_argument("--ns-per-pair", type=float, default=15.0, help="measured pair cost, ns per pair (bench/run.py)")
     ap.add_argument("--local", type=int, default=3000, help="particles per rank (49,000 / 16 ~ 3000)")
     ap.add_argument("--latency", type=float, default=2.0, help="us per message")
     ap.add_argument("--bandwidth", type=float, default=5.0, help="GB/s per rank")
@@ -49,8 +49,9 @@ def main():
         print("| %g | %.0f | %.1f | %.2f | %.3f | %.2e | %s |" %
               (rc, ppp, ghosts / a.local, nbytes / 1e6, tpair, tcomm,
                " | ".join("%.4f" % e for e in eff)))
-    print("\n(ghost memory: ghosts/local x the per-atom arrays; the ghost neighbour pairs "
-          "are in the half list once, so the pair work per rank does not grow with P)")
+    print("\n(ghost memory: ghosts/local x the per-atom arrays; each owned-ghost pair is "
+          "computed on one rank only (newton on), so the pair work per rank does not grow "
+          "with P)")
 
 
 if __name__ == "__main__":

@@ -213,8 +213,8 @@ void PairASPH::compute(int eflag, int vflag)
       pk::pack_atom(blk, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i],
                     rho[i], mass[type[i]]);
       for (int a = 0; a < 3; ++a) {
-        bx[a] = l ? std::fmin(bx[a], x[i][a]) : x[i][a];
-        bx[3 + a] = l ? std::fmax(bx[3 + a], x[i][a]) : x[i][a];
+        bx[a] = l ? std::min(bx[a], x[i][a]) : x[i][a];
+        bx[3 + a] = l ? std::max(bx[3 + a], x[i][a]) : x[i][a];
       }
     }
   }

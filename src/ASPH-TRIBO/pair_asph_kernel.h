@@ -175,9 +175,10 @@ namespace pairkernel {
           // step's), or, under the ghost rule, that lies above all of B in x
           {
             const double *bx = s.cbox + (std::size_t) 6 * B;
-            const double d0 = std::fmax(0.0, std::fmax(bx[0] - xi0, xi0 - bx[3]));
-            const double d1 = std::fmax(0.0, std::fmax(bx[1] - xi1, xi1 - bx[4]));
-            const double d2 = std::fmax(0.0, std::fmax(bx[2] - xi2, xi2 - bx[5]));
+            // (ternaries, not std::fmax: that is a call into libm here)
+            const double d0 = xi0 < bx[0] ? bx[0] - xi0 : (xi0 > bx[3] ? xi0 - bx[3] : 0.0);
+            const double d1 = xi1 < bx[1] ? bx[1] - xi1 : (xi1 > bx[4] ? xi1 - bx[4] : 0.0);
+            const double d2 = xi2 < bx[2] ? bx[2] - xi2 : (xi2 > bx[5] ? xi2 - bx[5] : 0.0);
             if (!(d0 * d0 + d1 * d1 + d2 * d2 < cs)) continue;
             if (rule && xi0 > bx[3]) continue;
           }
