@@ -23,7 +23,7 @@ T = 10 * 0.7373                     # paper slab: 10 layers
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("--ns-per-pair", type=float, default=15.0, help="measured pair cost, ns per pair (bench/run.py)")
+    ap.add_argument("--ns-per-pair", type=float, default=10.0, help="measured pair cost, ns per pair (bench/run.py)")
     ap.add_argument("--local", type=int, default=3000, help="particles per rank (49,000 / 16 ~ 3000)")
     ap.add_argument("--latency", type=float, default=2.0, help="us per message")
     ap.add_argument("--bandwidth", type=float, default=5.0, help="GB/s per rank")
