@@ -49,7 +49,7 @@ cp examples/smooth/in.smooth examples/smooth/smooth-small.data \
 cd "$out"
 rm -f smooth.*.restart
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-echo "main-job: running examples/smooth on $np MPI ranks in $out (about 1.5 minutes on 2 free cores)"
+echo "main-job: running examples/smooth on $np MPI ranks in $out (about 25 s on 2 free cores)"
 start=$(date +%s)
 mpirun -np "$np" "$lmp" -in in.smooth -var pot "$repo/potentials/SiO2_alpha.asph" \
        -log log.smooth ${EXTRA:-} > lmp.out

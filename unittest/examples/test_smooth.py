@@ -1,5 +1,5 @@
 """examples/smooth at its default size (832 particles, 10 uN, G = (0.2, 0.2, 0.1),
-0.4 us = 20 um of sliding; about 1.5 minutes on 2 cores) reproduces its reference log
+0.4 us = 20 um of sliding; about 20 s on 2 cores) reproduces its reference log
 examples/smooth/log.13Dec26.smooth.g++.2:
 
 - the friction statistics of asph-analyze (steady-state mu mean, min, max, std;
