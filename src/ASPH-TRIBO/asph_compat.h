@@ -16,16 +16,6 @@
 namespace asphtribo {
 namespace compat {
 
-  // default half neighbour list for a pair style (newton handling by LAMMPS)
-  // 2022+: neighbor->add_request(pair);
-  inline void request_half_list(LAMMPS_NS::Neighbor *neighbor, LAMMPS_NS::Pair *pair,
-                                int instance_me)
-  {
-    const int irequest = neighbor->request(pair, instance_me);
-    neighbor->requests[irequest]->half = 1;
-    neighbor->requests[irequest]->full = 0;
-  }
-
   // 2022+: comm->reverse_comm(pair);
   inline void reverse_comm_pair(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
   {

@@ -142,7 +142,6 @@ void PairASPH::build_clusters()
   clist_ncalls = neighbor->ncalls;
   clist_nlocal = nlocal;
   clist_nall = nall;
-  cbox.resize((size_t) 6 * clist->nclus);
   const size_t need = (size_t) clist->nclus * pk::NF * pk::W;
   if (need > cdata_size) {
     memory->sfree(cdata);
@@ -203,7 +202,7 @@ void PairASPH::compute(int eflag, int vflag)
 #endif
   for (int c = 0; c < cl.nclus; ++c) {
     double *blk = cdata + (size_t) c * pk::NF * pk::W;
-    double *bx = cbox.data() + (size_t) 6 * c;
+    double *bx = clist->box.data() + (size_t) 6 * c;
     for (int l = 0; l < pk::W; ++l) {
       const int i = cl.perm[(size_t) c * pk::W + l];
       if (i < 0) {
@@ -231,7 +230,7 @@ void PairASPH::compute(int eflag, int vflag)
   ks.first = cl.first.data();
   ks.jc = cl.jc.data();
   ks.jrule = cl.jrule.data();
-  ks.cbox = cbox.data();
+  ks.cbox = cl.box.data();
   ks.perm = cl.perm.data();
   ks.cutsq = cutsq;
   ks.nclocal = cl.nclocal;

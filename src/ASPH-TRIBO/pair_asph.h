@@ -20,7 +20,6 @@ PairStyle(asph,PairASPH);
 #include "pair.h"
 
 #include <string>
-#include <vector>
 
 namespace asphtribo {
 namespace pairkernel {
@@ -82,7 +81,6 @@ class PairASPH : public Pair {
   int clist_nlocal, clist_nall;
   double *cdata;              // cluster blocks, NF x W doubles each
   size_t cdata_size;
-  std::vector<double> cbox;   // bounding box of each cluster, this step
   double *tbuf;               // per-thread accumulators, nthreads x tbuf_stride
   size_t tbuf_stride;
   int tbuf_threads;

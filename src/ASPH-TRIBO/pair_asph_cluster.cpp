@@ -73,7 +73,7 @@ namespace pairkernel {
     nclus = (int) ctype.size();
 
     // bounding boxes and centres
-    std::vector<double> box((std::size_t) 6 * nclus);
+    box.assign((std::size_t) 6 * nclus, 0.0);
     double hmax = 0.0, clo[3] = {0, 0, 0}, chi[3] = {0, 0, 0};
     for (int c = 0; c < nclus; ++c) {
       double *bx = &box[(std::size_t) 6 * c];

@@ -39,6 +39,8 @@ namespace pairkernel {
     int nclocal = 0, nclus = 0;     // owned clusters [0, nclocal), then ghost ones
     std::vector<int> perm;          // nclus x W: atom index of each lane, -1 = padding
     std::vector<int> ctype, nvalid; // per cluster
+    std::vector<double> box;        // per cluster: bounding box lo xyz, hi xyz (pair
+                                    // asph refreshes it every step)
     std::vector<int> first, jc;     // CSR over owned clusters: their j clusters
     std::vector<unsigned char> jrule;    // per jc entry: the ghost rule per lane
     double lane_fill() const;       // real atoms / lanes
