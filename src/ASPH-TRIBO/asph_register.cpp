@@ -9,6 +9,7 @@
 #include "fix_asph.h"
 #include "pair_asph.h"
 #include "compute_asph_atom.h"
+#include "compute_tribo_energy.h"
 #include "compute_tribo_friction.h"
 #include "fix_tribo_contact.h"
 #include "fix_tribo_damp.h"
@@ -58,6 +59,8 @@ const Style styles[] = {
     {"fix", "tribo/damp", "dissipation to a velocity (eq. 17)", nullptr, &make2<FixTriboDamp>},
     {"fix", "tribo/contact", "contact springs (eq. 19)", nullptr, &make2<FixTriboContact>},
     {"compute", "tribo/friction", "mu (eq. 20-22)", nullptr, &make2<ComputeTriboFriction>},
+    {"compute", "tribo/energy", "energy balance of a sliding run", nullptr,
+     &make2<ComputeTriboEnergy>},
 };
 
 bool present(LAMMPS *lmp, const Style &s)

@@ -60,7 +60,8 @@ double positive(Error *error, const char *key, const char *value)
 
 FixASPH::FixASPH(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), cfl(0.3), adaptive(0), dtmax(0.0), dt_cfl(INF), cfl_step(-1), cfl_tag(0),
-    fault_warn(0), dt_error(0), nfault(0), nfault_run(0), rate0(nullptr), vgrad(nullptr)
+    fault_warn(0), dt_error(0), nfault(0), nfault_run(0), qout(0.0), qvisc(0.0), rate_out(0.0),
+    rate_visc(0.0), rate0(nullptr), vgrad(nullptr)
 {
   if (!utils::strmatch(atom->atom_style, "^asph$"))
     error->all(FLERR, "fix asph requires atom_style asph (not {})", atom->atom_style);
@@ -93,12 +94,13 @@ FixASPH::FixASPH(LAMMPS *lmp, int narg, char **arg) :
   for (int d = 0; d < 3; d++)
     for (int s = 0; s < 2; s++) fixed_dim[d][s] = 0;
   scalar_flag = 1;    // CFL time step estimate
-  vector_flag = 1;    // internal, kinetic, total energy of the group; faults
-  size_vector = 4;
+  vector_flag = 1;    // internal, kinetic, total energy of the group; faults;
+  size_vector = 6;    // energy given to atoms outside the group; viscous heating
   global_freq = 1;
   extscalar = 0;
   extvector = -1;
-  extlist = new int[4]{1, 1, 1, 0};
+  extlist = new int[6]{1, 1, 1, 0, 1, 1};
+  restart_global = 1;    // the two cumulative energies
   peratom_flag = 1;    // L
   size_peratom_cols = 9;
   peratom_freq = 1;
@@ -132,7 +134,7 @@ int FixASPH::setmask()
 
 void FixASPH::init()
 {
-  std::vector<PairASPH *> pairs;
+  pairs.clear();
   // pair_match returns the k-th asph sub-style of hybrid, or the only one again
   for (int k = 1; k <= atom->ntypes * atom->ntypes + 1; ++k) {
     auto p = dynamic_cast<PairASPH *>(force->pair_match("^asph$", 0, k));
@@ -204,6 +206,7 @@ void FixASPH::setup(int /*vflag*/)
     if (mask[i] & groupbit) check_state(i, "start of run", true);
 
   copy_velgrad();
+  energy_rates(rate_out, rate_visc);
   dt_cfl = cfl_estimate(true);
   if (adaptive)
     end_of_step();
@@ -289,6 +292,34 @@ void FixASPH::final_integrate()
     check_state(i, "end of step", true);
   }
   copy_velgrad();
+
+  // the cumulative energies, by the trapezoidal rule that integrates u
+  double r_out, r_visc;
+  energy_rates(r_out, r_visc);
+  qout += h * (rate_out + r_out);
+  qvisc += h * (rate_visc + r_visc);
+  rate_out = r_out;
+  rate_visc = r_visc;
+}
+
+/* ----------------------------------------------------------------------
+   this rank's share of two energy rates of the last force computation (the
+   sums over the ranks are the totals): the rate sum m du/dt the pair styles
+   give to owned atoms that this fix does not integrate (a held layer: the
+   pair's energy conservation assumes every atom's u is integrated, so this
+   energy leaves the system), and the viscous heating of all pairs
+------------------------------------------------------------------------- */
+
+void FixASPH::energy_rates(double &out, double &visc) const
+{
+  out = visc = 0.0;
+  const int *mask = atom->mask, *type = atom->type;
+  const double *du = atom->desph, *mass = atom->mass;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (!(mask[i] & groupbit) && owner[type[i]]) out += mass[type[i]] * du[i];
+  for (auto p : pairs) visc += p->visc_power();
+  out *= force->mvv2e;
+  visc *= force->mvv2e;
 }
 
 /* ----------------------------------------------------------------------
@@ -478,9 +509,15 @@ double FixASPH::compute_scalar()
 }
 
 // 0: internal energy sum m u, 1: kinetic energy sum m v^2/2, 2: their sum (model.md 3),
-// 3: faults detected so far (faults warn)
+// 3: faults detected so far (faults warn), 4: energy given to atoms outside the group
+// (cumulative), 5: viscous heating (cumulative)
 double FixASPH::compute_vector(int n)
 {
+  if (n == 4 || n == 5) {
+    double q = n == 4 ? qout : qvisc, all = 0.0;
+    MPI_Allreduce(&q, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+    return all;
+  }
   if (n == 3) {
     bigint all = 0;
     MPI_Allreduce(&nfault, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -496,6 +533,26 @@ double FixASPH::compute_vector(int n)
   }
   MPI_Allreduce(e, all, 2, MPI_DOUBLE, MPI_SUM, world);
   return n < 2 ? all[n] : all[0] + all[1];
+}
+
+/* ----------------------------------------------------------------------
+   restart: the two cumulative energies (totals, on rank 0 after reading)
+------------------------------------------------------------------------- */
+
+void FixASPH::write_restart(FILE *fp)
+{
+  const double state[2] = {compute_vector(4), compute_vector(5)};    // collective
+  if (comm->me != 0) return;
+  const int size = sizeof(state);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(state, sizeof(double), 2, fp);
+}
+
+void FixASPH::restart(char *buf)
+{
+  const double *state = (const double *) buf;
+  qout = comm->me == 0 ? state[0] : 0.0;
+  qvisc = comm->me == 0 ? state[1] : 0.0;
 }
 
 /* ----------------------------------------------------------------------

@@ -34,6 +34,8 @@ class FixASPH : public Fix {
   void end_of_step() override;
   double compute_scalar() override;
   double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
   void post_run() override;
 
   void grow_arrays(int) override;
@@ -56,6 +58,9 @@ class FixASPH : public Fix {
   bigint nfault_run;      // ... at the start of the run
 
   std::vector<PairASPH *> owner;    // per atom type: the pair_style asph that has it
+  std::vector<PairASPH *> pairs;    // the pair_style asph instances
+  double qout, qvisc;               // cumulative energies of this rank (compute_vector 4, 5)
+  double rate_out, rate_visc;       // their rates at the last force computation
   double **rate0;                   // rates at the start of the step: drho, du, dS (6), dG (9)
   double **vgrad;                   // per-atom output: L (9, row-major)
 
@@ -63,6 +68,7 @@ class FixASPH : public Fix {
   void check_state(int i, const char *when, bool force);
   void check_lost(int i);
   void fault(const std::string &msg);
+  void energy_rates(double &out, double &visc) const;
   void copy_velgrad();
 };
 

@@ -29,8 +29,8 @@ static constexpr const char *USAGE =
 
 FixTriboSpring::FixTriboSpring(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), kspring(0.0), vslide(0.0), on{1, 1, 1}, load(0.0), natoms(0),
-    t_slide(0.0), t_step(0), local{0.0, 0.0, 0.0, 0.0}, total{0.0, 0.0, 0.0, 0.0},
-    reduced(0), fspring(nullptr)
+    t_slide(0.0), t_step(0), local{0.0, 0.0, 0.0, 0.0, 0.0}, total{0.0, 0.0, 0.0, 0.0, 0.0},
+    reduced(0), work(0.0), fx_prev(0.0), fspring(nullptr)
 {
   if (narg < 5) error->all(FLERR, "fix tribo/spring: too few arguments; usage: {}", USAGE);
   if (!atom->x0_flag)
@@ -67,10 +67,10 @@ FixTriboSpring::FixTriboSpring(LAMMPS *lmp, int narg, char **arg) :
 
   scalar_flag = 1;    // spring energy
   extscalar = 1;
-  vector_flag = 1;    // total spring force (3), sliding time t, sliding distance V t
-  size_vector = 5;
+  vector_flag = 1;    // total spring force (3), sliding time t, sliding distance V t,
+  size_vector = 7;    // work of the anchors, potential energy of the load
   extvector = -1;
-  extlist = new int[5]{1, 1, 1, 0, 0};
+  extlist = new int[7]{1, 1, 1, 0, 0, 1, 1};
   global_freq = 1;
   peratom_flag = 1;    // spring force on each atom, for compute tribo/friction
   size_peratom_cols = 3;
@@ -120,19 +120,21 @@ void FixTriboSpring::setup(int vflag)
    so a time step changed between runs (or by an adaptive fix) is followed
 ------------------------------------------------------------------------- */
 
-void FixTriboSpring::advance_time()
+double FixTriboSpring::advance_time()
 {
   const bigint n = update->ntimestep;
-  if (n == t_step) return;
-  t_slide += (double) (n - t_step) * update->dt;
+  if (n == t_step) return 0.0;
+  const double dt = (double) (n - t_step) * update->dt;
+  t_slide += dt;
   t_step = n;
+  return dt;
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixTriboSpring::post_force(int vflag)
 {
-  advance_time();
+  const double dt_moved = advance_time();
   const double shift = vslide * t_slide;
   const double fload = load != 0.0 ? -load / (double) natoms : 0.0;
 
@@ -142,7 +144,7 @@ void FixTriboSpring::post_force(int vflag)
   const int nlocal = atom->nlocal;
 
   v_init(vflag);
-  local[0] = local[1] = local[2] = local[3] = 0.0;
+  local[0] = local[1] = local[2] = local[3] = local[4] = 0.0;
   reduced = 0;
 
   for (int i = 0; i < nlocal; ++i) {
@@ -158,6 +160,7 @@ void FixTriboSpring::post_force(int vflag)
       local[1 + a] += fs[a];
     }
     f[i][2] += fload;
+    local[4] -= fload * xu[2];    // the load's potential energy (Fz/N) z
 
     if (evflag) {
       // external force on the atom: virial x_u (x) F, spring and load together
@@ -167,6 +170,10 @@ void FixTriboSpring::post_force(int vflag)
       v_tally(i, v);
     }
   }
+  // the anchors' work: power V F_x (F_x: the springs' force on the atoms, which the
+  // anchors' mover supplies), by the trapezoidal rule over the time they moved
+  work += 0.5 * vslide * dt_moved * (fx_prev + local[1]);
+  fx_prev = local[1];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -174,7 +181,7 @@ void FixTriboSpring::post_force(int vflag)
 void FixTriboSpring::reduce()
 {
   if (reduced) return;
-  MPI_Allreduce(local, total, 4, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(local, total, 5, MPI_DOUBLE, MPI_SUM, world);
   reduced = 1;
 }
 
@@ -188,27 +195,37 @@ double FixTriboSpring::compute_vector(int n)
 {
   if (n == 3) return t_slide;
   if (n == 4) return vslide * t_slide;
+  if (n == 5) {
+    double all = 0.0;
+    MPI_Allreduce(&work, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+    return all;
+  }
   reduce();
-  return total[1 + n];
+  return n == 6 ? total[4] : total[1 + n];
 }
 
 /* ----------------------------------------------------------------------
-   restart: the sliding time; it continues from the step the fix is
-   re-specified at after read_restart
+   restart: the sliding time (it continues from the step the fix is
+   re-specified at after read_restart) and the anchors' work. The record is
+   {-1, t, work}; files of version 0.1.0 hold {t} alone (t >= 0).
 ------------------------------------------------------------------------- */
 
 void FixTriboSpring::write_restart(FILE *fp)
 {
+  const double all = compute_vector(5);    // collective: every rank is here
   if (comm->me != 0) return;
-  const double state[1] = {t_slide};
+  const double state[3] = {-1.0, t_slide, all};
   const int size = sizeof(state);
   fwrite(&size, sizeof(int), 1, fp);
-  fwrite(state, sizeof(double), 1, fp);
+  fwrite(state, sizeof(double), 3, fp);
 }
 
 void FixTriboSpring::restart(char *buf)
 {
-  t_slide = ((double *) buf)[0];
+  const double *state = (const double *) buf;
+  const bool v2 = state[0] < 0.0;
+  t_slide = v2 ? state[1] : state[0];
+  work = (v2 && comm->me == 0) ? state[2] : 0.0;
   t_step = update->ntimestep;
   if (comm->me == 0)
     utils::logmesg(lmp, "fix tribo/spring {}: sliding time t = {} restored from the restart file\n",

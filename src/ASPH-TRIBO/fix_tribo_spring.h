@@ -51,11 +51,13 @@ class FixTriboSpring : public Fix {
   double t_slide;    // sliding time t at step t_step
   bigint t_step;
 
-  double local[4], total[4];    // spring energy, total spring force (x, y, z)
+  double local[5], total[5];    // spring energy, total spring force (x, y, z), load energy
   int reduced;                  // 1 if total[] is up to date with local[]
+  double work;                  // work of the anchors so far, this rank's share
+  double fx_prev;               // this rank's spring x-force at the last post_force
   double **fspring;             // per-atom spring force (output array)
 
-  void advance_time();
+  double advance_time();
   void reduce();
 };
 

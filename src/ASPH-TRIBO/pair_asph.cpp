@@ -56,6 +56,7 @@ PairASPH::PairASPH(LAMMPS *lmp) : Pair(lmp)
   detG = csound = nullptr;
   diagnose = 0;
   npairs_cut = npairs_kernel = 0.0;
+  visc_power_local = 0.0;
   clist = new pk::ClusterList;
   clist_ncalls = -1;
   clist_nlocal = clist_nall = -1;
@@ -250,9 +251,9 @@ void PairASPH::compute(int eflag, int vflag)
   const int chunk = 4;
   const int nchunk = (cl.nclocal + chunk - 1) / chunk;
 
-  double ncut = 0.0, nkernel = 0.0;
+  double ncut = 0.0, nkernel = 0.0, qvisc = 0.0;
 #if defined(_OPENMP)
-#pragma omp parallel num_threads(nth) reduction(+ : ncut, nkernel)
+#pragma omp parallel num_threads(nth) reduction(+ : ncut, nkernel, qvisc)
 #endif
   {
 #if defined(_OPENMP)
@@ -268,7 +269,7 @@ void PairASPH::compute(int eflag, int vflag)
 #endif
     for (int c = 0; c < nchunk; ++c) {
       const int lo = c * chunk, hi = std::min(cl.nclocal, lo + chunk);
-      pk::Counts cnt = {0.0, 0.0};
+      pk::Counts cnt = {0.0, 0.0, 0.0};
       if (need_tally) {    // per-pair virial: the same loop, baseline ISA, with ev_tally
         if (newton_pair)
           paper ? pk::cluster_loop<1, 1, true>(ks, lo, hi, acc, cnt, this)
@@ -281,6 +282,7 @@ void PairASPH::compute(int eflag, int vflag)
       }
       ncut += cnt.cut;
       nkernel += cnt.kernel;
+      qvisc += cnt.visc;
     }
 #if defined(_OPENMP)
 #pragma omp barrier
@@ -300,6 +302,7 @@ void PairASPH::compute(int eflag, int vflag)
       }
     }
   }
+  visc_power_local = qvisc;
   npairs_cut = ncut;
   npairs_kernel = nkernel;
 

@@ -54,6 +54,9 @@ class PairASPH : public Pair {
   double **dSdt() const { return dS; }      // 6, Voigt
   double **dGdt() const { return dG; }      // 9, row-major
   const Params &params() const { return par; }
+  // viscous heating rate of the pairs this rank computed in the last compute(),
+  // sum of m (du/dt) from the Pi term (sum over the ranks: the whole pair style's)
+  double visc_power() const { return visc_power_local; }
   // 1 if atom type t appears in a pair_coeff of this instance
   int has_type(int t) const { return typeflag ? typeflag[t] : 0; }
   // ev_tally_xyz for the pair loop of pair_asph_kernel.h (one thread only)
@@ -74,6 +77,7 @@ class PairASPH : public Pair {
   double **sr;               // sigma/rho^2, Voigt
   int diagnose;              // report on the first compute() after init
   double npairs_cut, npairs_kernel;
+  double visc_power_local;
   // the cluster-pair list and its per-step records (pair_asph_cluster.h), rebuilt
   // when LAMMPS re-neighbours; pair asph requests no LAMMPS neighbour list
   asphtribo::pairkernel::ClusterList *clist;

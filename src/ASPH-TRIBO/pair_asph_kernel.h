@@ -112,6 +112,7 @@ namespace pairkernel {
 
   struct Counts {
     double cut, kernel;
+    double visc;    // viscous heating rate sum_i m_i (du_i/dt)_Pi of these pairs (energy/time)
   };
 
   struct NoTally {
@@ -129,6 +130,8 @@ namespace pairkernel {
     // pair counts in integers: a conditional FP add "could trap" (-ftrapping-math), and
     // GCC will not if-convert it without AVX-512's masked adds
     long long ncut = 0, nkernel = 0;
+    // viscous heating: an unconditional FP sum (masked lanes add exact zeros: gg = 0)
+    double qvisc = 0.0;
     // the lane count from memory (= W): with the constant, GCC unrolls the lane loop
     // completely before it would vectorise it (AVX2, SSE2)
     const int nl = s.nlanes;
@@ -183,7 +186,7 @@ namespace pairkernel {
             if (rule && xi0 > bx[3]) continue;
           }
 
-#pragma omp simd reduction(+ : ncut, nkernel)
+#pragma omp simd reduction(+ : ncut, nkernel, qvisc)
           for (int l = 0; l < nl; ++l) {
             const double xj0 = pb[X * W + l], xj1 = pb[(X + 1) * W + l], xj2 = pb[(X + 2) * W + l];
             const double x0 = xi0 - xj0, x1 = xi1 - xj1, x2 = xi2 - xj2;
@@ -260,6 +263,9 @@ namespace pairkernel {
             // its own rank computes the pair again)
             const double mm = mjm * mi;
             const double jw = (NEWTON || !ghost) ? 1.0 : 0.0;
+            // viscous heating of the pair, m_i du_i + m_j du_j from the Pi term alone:
+            // mm Pi vg / 2 on each side (the j side only where this rank adds it)
+            qvisc += (0.5 + 0.5 * jw) * mm * Pi * vg;
             ab[AF * W + l] -= jw * mm * Ag0;
             ab[(AF + 1) * W + l] -= jw * mm * Ag1;
             ab[(AF + 2) * W + l] -= jw * mm * Ag2;
@@ -300,6 +306,7 @@ namespace pairkernel {
     }
     cnt.cut += (double) ncut;
     cnt.kernel += (double) nkernel;
+    cnt.visc += qvisc;
   }
 
 }    // namespace pairkernel

@@ -31,6 +31,16 @@ Stick and slip
     window; oscillations smaller than h are noise, not stick-slip. Durations are
     resolved to the thermo output interval.
 
+Energy balance
+    ``energy_analysis(series)`` reads the columns of compute tribo/energy (c_en[1..10]
+    by default) over the same steady window and gives the change of each term between
+    the window's first and last row: the flows W_in (anchors' work), E_damp (removed by
+    damping), Q_out (given to held atoms), the stored KE, U, U_spr, U_con, U_load, the
+    viscous heating Q_visc (part of U), and the residual dE_bal = dKE + dU + dU_spr +
+    dU_con + dU_load + dE_damp + dQ_out - dW_in, also relative to the largest flow.
+    Extra cumulative columns (``parts``, e.g. the damping of each body f_dsl, f_dsb)
+    are reported beside them as shares of W_in.
+
 Fits
     ``linear_fit(x, y)``: least squares y = slope x + intercept, with r^2; the
     intercept is the extrapolation to x = 0 (the paper's N_am -> 0).
@@ -356,6 +366,57 @@ def friction_analysis(series, time=None, step=None, dt=None, ffri=None, fnor=Non
     return out
 
 
+ENERGY_TERMS = ["W_in", "E_damp", "Q_out", "KE", "U", "U_spr", "U_con", "U_load", "Q_visc",
+                "E_bal"]
+
+
+def energy_analysis(series, prefix="c_en", parts=(), time=None, distance=None, V=50.0,
+                    t0=None, skip_distance=None, skip_fraction=0.2):
+    """The energy balance of compute tribo/energy (columns prefix[1..10]) over the
+    steady window: the change of every term, the residual and where W_in went."""
+    lower = {c.lower(): c for c in series}
+    cols = []
+    for k in range(1, len(ENERGY_TERMS) + 1):
+        c = lower.get(("%s[%d]" % (prefix, k)).lower())
+        if c is None:
+            raise AnalysisError("no column %s[%d] of compute tribo/energy (columns: %s)"
+                                % (prefix, k, ", ".join(series)))
+        cols.append(c)
+    c_d = find_column(series, distance, "distance") if distance else None
+    if c_d is not None:
+        d = series[c_d]
+    else:
+        c_t = find_column(series, time, "time")
+        if c_t is None:
+            raise AnalysisError("no time column: give --time or --distance")
+        d = sliding_distance(series[c_t], V, t0)
+    mask, start = steady_mask(d, skip_distance, skip_fraction)
+    idx = np.nonzero(mask)[0]
+    if len(idx) < 2:
+        raise AnalysisError("the steady window has fewer than 2 rows")
+    i0, i1 = idx[0], idx[-1]
+    delta = {name: float(series[c][i1] - series[c][i0]) for name, c in zip(ENERGY_TERMS, cols)}
+    flows = max(abs(delta["W_in"]), abs(delta["E_damp"]), abs(delta["Q_out"]))
+    out = {"window": [float(d[i0]), float(d[i1])], "delta": delta,
+           "residual": delta["E_bal"],
+           "relative_residual": delta["E_bal"] / flows if flows > 0 else math.nan,
+           "largest_flow": flows, "parts": {}}
+    w = delta["W_in"]
+    for p in parts:
+        c = lower.get(p.lower())
+        if c is None:
+            raise AnalysisError("no column %r (columns: %s)" % (p, ", ".join(series)))
+        out["parts"][c] = float(series[c][i1] - series[c][i0])
+    share = {}
+    if w != 0:
+        for k in ("E_damp", "Q_out", "KE", "U", "U_spr", "U_con", "U_load", "Q_visc"):
+            share[k] = delta[k] / w
+        for k, v in out["parts"].items():
+            share[k] = v / w
+    out["share_of_W_in"] = share
+    return out
+
+
 def linear_fit(x, y):
     """Least squares y = slope x + intercept: dict slope, intercept, r2, n."""
     x = np.asarray(x, dtype=float)
@@ -447,17 +508,36 @@ def main(argv=None):
         prog="asph-analyze",
         description="Analyse friction runs: steady-state mu statistics and stick/slip "
         "from a LAMMPS log or CSV ('friction'); linear fits of a sweep's results "
-        "against load, amplitude or wavelength ('fit').",
+        "against load, amplitude or wavelength ('fit'); the energy balance of compute "
+        "tribo/energy ('energy').",
         epilog="Examples:\n  asph-analyze friction log.lammps --mu v_mu --ffri v_ffri "
         "--fnor v_fnor\n  asph-analyze friction run.csv --skip-distance 10\n"
         "  asph-analyze fit load.csv --x load --y mu_mean\n"
-        "  asph-analyze fit amp.csv --x N_am --from-logs --mu v_mu\nSee doc/tools.md.",
+        "  asph-analyze fit amp.csv --x N_am --from-logs --mu v_mu\n"
+        "  asph-analyze energy log.lammps --part f_dsl --part f_dsb\nSee doc/tools.md.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("friction", help="mu mean/min/max in the steady window, stick/slip")
     p.add_argument("file", help="LAMMPS log or CSV")
     _friction_args(p)
     p.add_argument("--json", action="store_true", help="print the results as JSON")
+    e = sub.add_parser("energy", help="energy balance (compute tribo/energy) over the "
+                       "steady window")
+    e.add_argument("file", help="LAMMPS log or CSV")
+    e.add_argument("--prefix", default="c_en",
+                   help="columns PREFIX[1..10] of compute tribo/energy (default c_en)")
+    e.add_argument("--part", action="append", default=[],
+                   help="another cumulative energy column to report as a share of W_in "
+                   "(e.g. f_dsl, f_dsb); repeatable")
+    e.add_argument("--time", help="time column (default: Time)")
+    e.add_argument("--distance", help="sliding-distance column (instead of V * time)")
+    e.add_argument("-V", "--velocity", type=float, default=50.0, dest="V")
+    e.add_argument("--t0", type=float, help="time sliding starts, us (default: first row)")
+    ge = e.add_mutually_exclusive_group()
+    ge.add_argument("--skip-distance", type=float)
+    ge.add_argument("--skip-fraction", type=float, default=0.2)
+    e.add_argument("--run", default="last")
+    e.add_argument("--json", action="store_true", help="print the results as JSON")
     q = sub.add_parser("fit", help="linear fit y = slope x + intercept over a sweep CSV")
     q.add_argument("file", help="sweep CSV (asph-sweep) or any CSV")
     q.add_argument("--x", required=True, help="x column (e.g. load, N_am, N_wl)")
@@ -496,6 +576,28 @@ def main(argv=None):
                           _fmt(s["reversal"]), s["n_stick"], s["n_slip"],
                           _fmt(s["stick_time"]), _fmt(s["slip_time"]), _fmt(s["ratio"]),
                           _fmt(s["period"]), _fmt(s["amplitude"])))
+        elif a.cmd == "energy":
+            r = energy_analysis(load_series(a.file, a.run), a.prefix, a.part, a.time,
+                                a.distance, a.V, a.t0, a.skip_distance, a.skip_fraction)
+            if a.json:
+                print(json.dumps(r, indent=1))
+                return 0
+            d = r["delta"]
+            print("%s: energy balance over %s to %s um of sliding" % (
+                a.file, _fmt(r["window"][0]), _fmt(r["window"][1])))
+            print("in:      W_in %s (anchors' work)" % _fmt(d["W_in"]))
+            print("out:     E_damp %s (damping)  Q_out %s (to held atoms)" % (
+                _fmt(d["E_damp"]), _fmt(d["Q_out"])))
+            print("stored:  KE %s  U %s (viscous heating %s)  U_spr %s  U_con %s  "
+                  "U_load %s" % tuple(_fmt(d[k]) for k in
+                                      ("KE", "U", "Q_visc", "U_spr", "U_con", "U_load")))
+            for k, v in r["parts"].items():
+                print("part:    %s %s" % (k, _fmt(v)))
+            print("residual %s = %s of the largest flow %s" % (
+                _fmt(r["residual"]), _fmt(r["relative_residual"]), _fmt(r["largest_flow"])))
+            if r["share_of_W_in"]:
+                print("share of W_in: " + "  ".join(
+                    "%s %s" % (k, _fmt(v)) for k, v in r["share_of_W_in"].items()))
         else:
             kw = _friction_kw(a) if a.from_logs else {}
             x, y = sweep_points(a.file, a.x, a.y, a.status or None, a.from_logs, **kw)

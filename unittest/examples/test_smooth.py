@@ -1,6 +1,6 @@
 """examples/smooth at its default size (832 particles, 10 uN, G = (0.2, 0.2, 0.1),
 0.4 us = 20 um of sliding; about 20 s on 2 cores) reproduces its reference log
-examples/smooth/log.13Dec26.smooth.g++.2:
+examples/smooth/log.16Dec26.smooth.g++.2:
 
 - the friction statistics of asph-analyze (steady-state mu mean, min, max, std;
   F_nor mean; stick/slip durations, their ratio, the stick-slip period and amplitude)
@@ -35,7 +35,7 @@ from asph_testutil import LMP_ASPH, PYTHON, SOURCE, clean_env, mpi_prefix
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = SOURCE or os.path.dirname(os.path.dirname(HERE))
 EXAMPLE = os.path.join(SRC, "examples", "smooth")
-REFLOG = os.path.join(EXAMPLE, "log.13Dec26.smooth.g++.2")
+REFLOG = os.path.join(EXAMPLE, "log.16Dec26.smooth.g++.2")
 POT = os.path.join(SRC, "potentials", "SiO2_alpha.asph")
 ANALYZE = os.path.join(SRC, "tools", "asph-analyze")
 NP = 2
