@@ -45,6 +45,7 @@ def reference(x, v, m, rho, u, G, S, visc="dissipative"):
     sig = [-p[i] * np.eye(3) + sym(S[i]) for i in range(n)]
     f, drho, du = np.zeros((n, 3)), np.zeros(n), np.zeros(n)
     L = np.zeros((n, 3, 3))
+    qvisc = 0.0    # viscous heating sum_i m_i (du_i/dt)_Pi
     for i in range(n):
         for j in range(n):
             if i == j:
@@ -70,6 +71,7 @@ def reference(x, v, m, rho, u, G, S, visc="dissipative"):
             f[i] += m[i] * m[j] * (A @ g)
             drho[i] += m[j] * vij @ g
             du[i] += -0.5 * m[j] * vij @ (A @ g)
+            qvisc += 0.5 * m[i] * m[j] * Pi * (vij @ g)
             L[i] += (m[j] / rho[j]) * np.outer(v[j] - v[i], g)
     dS, dG = [], []
     for i in range(n):
@@ -86,7 +88,7 @@ def reference(x, v, m, rho, u, G, S, visc="dissipative"):
         gam = np.linalg.solve(M, up(Gi @ L[i] - L[i].T @ Gi))
         Gam = sum(gk * B for gk, B in zip(gam, basis))
         dG.append(Gam @ Gi - Gi @ L[i])
-    return f, drho, du, L, np.array(dS), np.array(dG)
+    return f, drho, du, L, np.array(dS), np.array(dG), qvisc
 
 
 def cluster(seed=3, n=7, lo=0.5, hi=1.0):
@@ -133,6 +135,8 @@ timestep 1e-8
                L=np.array(lmp.numpy.extract_fix("int", LMP_STYLE_ATOM, LMP_TYPE_ARRAY))[order])
     S0, G0 = get("smd_stress"), get("smd_data_9")
     lmp.command("run 1")
+    # fix asph's cumulative viscous heating after one step: dt (q0 + q1)/2
+    out["qvisc"] = lmp.extract_fix("int", 0, 1, 5) / 1e-8
     order = np.argsort(np.array(lmp.numpy.extract_atom("id")))
     out["dS"] = (np.array(lmp.numpy.extract_atom("smd_stress"))[order] - S0) / 1e-8
     out["dG"] = (np.array(lmp.numpy.extract_atom("smd_data_9"))[order] - G0) / 1e-8
@@ -145,7 +149,8 @@ timestep 1e-8
 def test_rates_match_model_equations(newton, visc):
     c = cluster(lo=0.2)    # anisotropic enough for the two viscosity forms to differ
     m = np.array([MASSES[t] for t in c["types"]])
-    f, drho, du, L, dS, dG = reference(c["x"], c["v"], m, c["rho"], c["u"], c["G"], c["S"], visc)
+    f, drho, du, L, dS, dG, qvisc = reference(c["x"], c["v"], m, c["rho"], c["u"], c["G"],
+                                              c["S"], visc)
     assert np.any([np.dot(c["v"][i] - c["v"][j], c["x"][i] - c["x"][j]) < 0
                    for i in range(7) for j in range(7)])
     # the two viscosity forms differ on this cluster, so each comparison is a real one
@@ -161,3 +166,8 @@ def test_rates_match_model_equations(newton, visc):
         err = np.abs(got[name] - ref).max() / np.abs(ref).max()
         print(f"{name}: relative error {err:.3g}")
         assert err < tol, name
+    # the viscous heating of pair asph (fix asph vector 6), heating in both forms
+    assert qvisc > 0
+    err = abs(got["qvisc"] - qvisc) / qvisc
+    print(f"qvisc: {got['qvisc']:.10g} vs {qvisc:.10g}, relative error {err:.3g}")
+    assert err < 1e-6

@@ -1,0 +1,274 @@
+"""compute tribo/energy and the cumulative energies behind it (fix tribo/spring's
+anchor work and load energy, fix tribo/damp's removed energy, fix asph's energy to
+held atoms and viscous heating):
+
+- the anchors' work equals an independent trapezoidal sum of V F_x over the steps;
+- springs + load + anchors alone: the balance E_bal is constant to the integrator's
+  error, which falls as dt^2;
+- an ASPH block with a held layer: Q_out is the energy the held atoms' u would have
+  taken, and E_bal closes only with it;
+- a sliding run of the small system (reading paper-numbers) closes to < 1 % of the
+  anchors' work over the steady window, and that work goes into the slider's damping;
+- 1 and 2 MPI ranks give the same balance; a restart carries the cumulative terms;
+- bad arguments give clear errors.
+(The viscous heating rate is checked against the numpy pair sum in
+physics/test_pair_reference.py.)"""
+
+import json
+import os
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
+
+from asph_testutil import (LMP_ASPH, PYTHON, SOURCE, block_script, clean_env, expect_error,
+                           free_block, mpi_prefix, new_lammps, run_lmp)
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SRC = SOURCE or os.path.dirname(os.path.dirname(HERE))
+K, V, LOAD, GAMMA = 7.5, 2.0, 3.0, 0.5
+NAMES = ["W_in", "E_damp", "Q_out", "KE", "U", "U_spr", "U_con", "U_load", "Q_visc", "E_bal"]
+
+
+def energy(lmp, cid="en"):
+    return dict(zip(NAMES, [lmp.extract_compute(cid, LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)[k]
+                            for k in range(10)]))
+
+
+def spring_system(dt, damp=""):
+    """8 atoms on PT springs (anchors at V), with a load, integrated by fix nve;
+    no pair forces. Atom velocities start at random values."""
+    lmp = new_lammps()
+    lmp.commands_string(block_script(n=2, extra=f"""pair_style zero 1.0
+pair_coeff * *
+velocity all create 1.0 4 dist gaussian
+fix nve all nve
+fix s all tribo/spring {K} {V} load {LOAD}
+{damp}
+compute en all tribo/energy s {'d' if damp else ''}
+thermo_style custom step c_en[10]
+timestep {dt}
+"""))
+    return lmp
+
+
+def test_anchor_work_is_the_trapezoid_of_V_Fx():
+    """W_in = sum over steps of V dt (F_x(n) + F_x(n+1))/2, F_x the springs' total
+    x-force, summed here in Python step by step. Catches: a rectangle rule, the work
+    of the wrong component, a missing factor V, work counted in set-up calls."""
+    dt = 0.01
+    lmp = spring_system(dt)
+    lmp.command("run 0")
+    fx = lmp.extract_fix("s", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, 0)
+    w = 0.0
+    for _ in range(60):
+        lmp.command("run 1")
+        fx1 = lmp.extract_fix("s", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, 0)
+        w += 0.5 * V * dt * (fx + fx1)
+        fx = fx1
+    got = lmp.extract_fix("s", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, 5)
+    assert abs(w) > 1.0
+    assert got == pytest.approx(w, rel=1e-12)
+    assert energy(lmp)["W_in"] == pytest.approx(w, rel=1e-12)
+    # the load's potential: (load/N) sum z, z unwrapped (the box is periodic, 2 long)
+    img = np.array(lmp.numpy.extract_atom("image")).astype(np.int64)
+    z = np.array(lmp.numpy.extract_atom("x"))[:, 2] + 2.0 * (((img >> 20) & 1023) - 512)
+    assert energy(lmp)["U_load"] == pytest.approx(LOAD / 8 * z.sum(), rel=1e-12)
+    lmp.close()
+
+
+def balance_drift(dt, T=2.0, damp=""):
+    lmp = spring_system(dt, damp)
+    lmp.command("run 0")
+    e0 = energy(lmp)
+    worst = 0.0
+    for _ in range(20):
+        lmp.command(f"run {int(round(T / dt / 20))}")
+        worst = max(worst, abs(energy(lmp)["E_bal"] - e0["E_bal"]))
+    e1 = energy(lmp)
+    lmp.close()
+    return worst, e1
+
+
+def test_spring_balance_converges_as_dt_squared():
+    """Springs, load and moving anchors: KE + U_spr + U_load - W_in is constant to the
+    Verlet error, O(dt^2). Catches: an anchor work or a load energy of the wrong sign
+    or size (the balance would drift by O(1), not O(dt^2))."""
+    e1, end = balance_drift(0.02)
+    e2, _ = balance_drift(0.01)
+    print(f"worst |dE_bal|: {e1:.3g} (dt 0.02), {e2:.3g} (dt 0.01); W_in {end['W_in']:.4g}")
+    assert abs(end["W_in"]) > 10.0
+    assert e1 < 1e-2 * abs(end["W_in"])
+    assert 3.0 < e1 / e2 < 5.0
+
+
+@pytest.mark.parametrize("mode", ["exact", "force"])
+def test_damping_closes_the_balance(mode):
+    """With damping towards a velocity (the slider's V_dis = V), E_damp is what leaves;
+    the balance still closes to a small fraction of it. Catches: E_damp left out of
+    E_bal or with the wrong sign (the residual would be about E_damp)."""
+    worst, end = balance_drift(0.01, damp=f"fix d all tribo/damp {GAMMA} {V} 0 0 integrate {mode}")
+    print(f"{mode}: worst |dE_bal| {worst:.3g}, E_damp {end['E_damp']:.4g}")
+    assert abs(end["E_damp"]) > 1.0
+    assert worst < 0.01 * abs(end["E_damp"])
+
+
+def held_block(dt, with_q=True):
+    """A 4 x 4 x 4 ASPH block whose bottom layer is in no integrator, sheared; the
+    held atoms' u is not integrated, so their share of the pair's energy leaves."""
+    lmp = new_lammps()
+    lmp.commands_string(f"""{free_block(4)}pair_style asph shear 100
+pair_coeff 1 1 4.4
+region rb block INF INF INF INF INF 0.5 units box
+group base region rb
+group mob subtract all base
+fix int mob asph
+compute en all tribo/energy int
+timestep {dt}
+""")
+    n = lmp.extract_global("nlocal")
+    lmp.numpy.extract_atom("smd_data_9")[:] = np.tile(0.8 * np.eye(3).ravel(), (n, 1))
+    lmp.numpy.extract_atom("rho")[:] = 1.061
+    lmp.numpy.extract_atom("esph")[:] = 10.0
+    x = np.array(lmp.numpy.extract_atom("x"))
+    v = lmp.numpy.extract_atom("v")
+    v[:, 0] = 0.5 * x[:, 2]
+    v[x[:, 2] < 0.5] = 0.0
+    return lmp
+
+
+def test_held_layer_energy_closes_the_balance():
+    """KE + U + Q_out is conserved (to dt^2); KE + U alone is not. Catches: Q_out of the
+    wrong atoms (the integrated ones), the wrong sign, a rectangle rule."""
+    res = []
+    for dt in (4e-3, 2e-3):
+        lmp = held_block(dt)
+        lmp.command("run 0")
+        e0 = energy(lmp)
+        lmp.command(f"run {int(round(0.4 / dt))}")
+        e1 = energy(lmp)
+        lmp.close()
+        d = {k: e1[k] - e0[k] for k in NAMES}
+        res.append(abs(d["E_bal"]))
+        print(f"dt {dt}: dQ_out {d['Q_out']:.4g}, d(KE+U) {d['KE'] + d['U']:.4g}, "
+              f"dE_bal {d['E_bal']:.3g}")
+        assert abs(d["Q_out"]) > 1e-3 * abs(e0["KE"])
+        assert abs(d["E_bal"]) < 0.02 * abs(d["Q_out"])
+    assert res[0] / res[1] > 3.0
+
+
+def test_restart_carries_the_cumulative_terms(tmp_path):
+    """write_restart / read_restart: W_in (fix tribo/spring), E_damp (fix tribo/damp)
+    and Q_out, Q_visc (fix asph) come back, and with them E_bal."""
+    script = free_block((3, 3, 4)) + """pair_style asph shear 100
+pair_coeff 1 1 4.4
+region rb block INF INF INF INF INF 0.5 units box
+group base region rb
+group mob subtract all base
+region rt block INF INF INF INF 2.5 INF units box
+group top region rt
+asph_shape all 0.8 0.8 0.8 0 0 0 rho 1.061 u 10
+velocity mob create 0.5 3
+fix int mob asph
+fix s top tribo/spring 5 1.0 load 2
+fix d mob tribo/damp 0.3 0.2 0 0
+compute en all tribo/energy s d int
+timestep 0.002
+thermo_style custom step c_en[1] c_en[2] c_en[3] c_en[9] c_en[10]
+thermo_modify format float %.15g
+run 100
+print "BEFORE $(c_en[1]:%.15g) $(c_en[2]:%.15g) $(c_en[3]:%.15g) $(c_en[9]:%.15g) $(c_en[10]:%.15g)"
+write_restart r.restart
+clear
+read_restart r.restart
+comm_modify vel yes
+pair_style asph shear 100
+pair_coeff 1 1 4.4
+fix int mob asph
+fix s top tribo/spring 5 1.0 load 2
+fix d mob tribo/damp 0.3 0.2 0 0
+compute en all tribo/energy s d int
+thermo_style custom step c_en[1] c_en[2] c_en[3] c_en[9] c_en[10]
+run 0
+print "AFTER $(c_en[1]:%.15g) $(c_en[2]:%.15g) $(c_en[3]:%.15g) $(c_en[9]:%.15g) $(c_en[10]:%.15g)"
+"""
+    p = run_lmp(script, cwd=str(tmp_path))
+    assert p.returncode == 0, p.out[-3000:]
+    get = lambda tag: [float(t) for t in next(l for l in p.out.splitlines()
+                                             if l.startswith(tag)).split()[1:]]
+    before, after = get("BEFORE"), get("AFTER")
+    print(before, after)
+    assert all(abs(b) > 0 for b in before[:4])
+    np.testing.assert_allclose(after, before, rtol=1e-9)
+
+
+def sliding_run(tmp, np_):
+    ex = os.path.join(SRC, "examples")
+    d = os.path.join(tmp, "smooth")
+    os.makedirs(d)
+    for f in ("smooth-small.data", "smooth-small.groups", "in.smooth"):
+        shutil.copy(os.path.join(ex, "smooth", f), d)
+    cmd = mpi_prefix(np_) + [LMP_ASPH, "-in", "in.smooth", "-var", "reading", "paper-numbers",
+                             "-var", "slide", "0.06", "-var", "rsteps", "0", "-var", "every",
+                             "1", "-var", "common", os.path.join(ex, "common"), "-var", "pot",
+                             os.path.join(SRC, "potentials", "SiO2_alpha.asph"),
+                             "-log", "log.run", "-screen", "none"]
+    p = subprocess.run(cmd, cwd=d, capture_output=True, text=True, timeout=800,
+                       env=clean_env())
+    log = os.path.join(d, "log.run")
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    return log
+
+
+def analyze_energy(log):
+    env = clean_env()
+    env["PYTHONPATH"] = os.path.join(SRC, "tools")
+    p = subprocess.run([PYTHON, os.path.join(SRC, "tools", "asph-analyze"), "energy", log,
+                        "--skip-distance", "1.0", "--part", "f_dsl", "--part", "f_dsb", "--json"],
+                       capture_output=True, text=True, env=env, timeout=120)
+    assert p.returncode == 0, p.stdout + p.stderr
+    return json.loads(p.stdout)
+
+
+@pytest.fixture(scope="module")
+def sliding(tmp_path_factory):
+    t = str(tmp_path_factory.mktemp("slide"))
+    return {n: sliding_run(os.path.join(t, str(n)), n) for n in (1, 2)}
+
+
+def test_sliding_balance_closes_and_goes_to_the_slider_damping(sliding):
+    """3 um of the small system, reading paper-numbers: over 1-3 um (once the slider has
+    reached V: its KE approaches V as exp(-gamma t), 1 um = 20/gamma) the
+    residual is < 1 % of the anchors' work, and 95-105 % of that work is removed by the
+    slider's own damping (the spring lag pulls against the damping that holds the
+    slider at V), < 1 % by the substrate's. Catches a balance that does not close, and
+    a change of where the friction work goes."""
+    e = analyze_energy(sliding[1])
+    print(json.dumps(e, indent=1))
+    w = e["delta"]["W_in"]
+    assert w > 100.0
+    assert abs(e["relative_residual"]) < 0.01
+    assert 0.95 < e["parts"]["f_dsl"] / w < 1.05
+    assert abs(e["parts"]["f_dsb"] / w) < 0.01
+
+
+def test_sliding_balance_same_on_2_ranks(sliding):
+    a, b = analyze_energy(sliding[1]), analyze_energy(sliding[2])
+    for k in ("W_in", "E_damp", "U_con", "KE"):
+        assert b["delta"][k] == pytest.approx(a["delta"][k], rel=1e-6, abs=1e-6), k
+
+
+@pytest.mark.parametrize("args,pattern", [
+    ("", r"compute tribo/energy: no fix IDs"),
+    ("nosuch", r"compute tribo/energy: fix ID 'nosuch' does not exist"),
+    ("s s", r"compute tribo/energy: fix ID 's' is given twice"),
+    ("nv", r"compute tribo/energy: fix 'nv' is fix nve; the balance knows"),
+])
+def test_bad_arguments(args, pattern):
+    expect_error(block_script(n=2, extra="""pair_style zero 1.0
+pair_coeff * *
+fix nv all nve
+fix s all tribo/spring 1 0
+""") + f"compute en all tribo/energy {args}\n", pattern)
