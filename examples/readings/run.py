@@ -2,7 +2,7 @@
 """The readings study on the small system (examples/smooth's data): run every line of
 readings.txt that has no finished log in logs/ (so it resumes), then tabulate.
 
-    /usr/bin/python3 run.py [--np 1] [--lmp ../../build/lmp_asph] [--only NAME ...]
+    /usr/bin/python3 run.py [--np 1] [--jobs 1] [--lmp ../../build/lmp_asph] [--only NAME ...]
     /usr/bin/python3 run.py --table          # tabulate the logs only: readings.csv, .md
 
 Each run is ../smooth/in.smooth with the line's -var settings and no restart files;
@@ -88,6 +88,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1)")
     ap.add_argument("--lmp", default=os.path.join(SRC, "build", "lmp_asph"))
     ap.add_argument("--only", nargs="*")
     ap.add_argument("--table", action="store_true", help="tabulate only")
@@ -95,8 +96,9 @@ def main():
     os.makedirs(os.path.join(HERE, "logs"), exist_ok=True)
     todo = [r for r in readings() if not a.only or r[0] in a.only]
     if not a.table:
-        for name, kv in todo:
-            run(name, kv, a)
+        from concurrent.futures import ThreadPoolExecutor
+        with ThreadPoolExecutor(max_workers=a.jobs) as pool:
+            list(pool.map(lambda r: run(r[0], r[1], a), todo))
     rows = [summary(n, kv) for n, kv in readings()]
     keys = ["name", "vars", "status", "mu_mean", "mu_min", "mu_max", "drift", "stick_slip",
             "fnor_mean", "ffri_mean", "W_in", "slider_damp", "substrate_damp", "Q_visc",
