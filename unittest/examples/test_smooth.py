@@ -72,6 +72,7 @@ def run(tmp_path_factory):
     for f in ("in.smooth", "smooth-small.data", "smooth-small.groups"):
         shutil.copy(os.path.join(EXAMPLE, f), d)
     cmd = mpi_prefix(NP) + [LMP_ASPH, "-in", "in.smooth", "-var", "pot", POT,
+                            "-var", "common", os.path.join(SRC, "examples", "common"),
                             "-log", "log.smooth", "-screen", "none"]
     p = subprocess.run(cmd, cwd=d, capture_output=True, text=True, timeout=850,
                        env=clean_env())
