@@ -110,3 +110,27 @@ create_box 1 box
 create_atoms 1 box
 mass 1 {mass}
 """
+
+
+def run_smooth_example(workdir, args=(), np=1, inp="in.smooth", log="log.run", timeout=850):
+    """Run examples/smooth's input (or another, e.g. ../common/in.resume) in `workdir`
+    with copies of its data files, the shared inputs of examples/common and the
+    material file; `args` are NAME VALUE pairs for -var. Returns the log's path;
+    asserts the run succeeded."""
+    import shutil
+    src = SOURCE or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    ex = os.path.join(src, "examples")
+    os.makedirs(workdir, exist_ok=True)
+    for f in ("smooth-small.data", "smooth-small.groups", "in.smooth"):
+        shutil.copy(os.path.join(ex, "smooth", f), workdir)
+    cmd = mpi_prefix(np) + [LMP_ASPH, "-in", inp, "-var", "common", os.path.join(ex, "common"),
+                            "-var", "pot", os.path.join(src, "potentials", "SiO2_alpha.asph"),
+                            "-log", log, "-screen", "none"]
+    for k, v in zip(args[::2], args[1::2]):
+        cmd += ["-var", k, str(v)]
+    p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,
+                       env=clean_env())
+    path = os.path.join(workdir, log)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:] + \
+        (open(path).read()[-3000:] if os.path.exists(path) else "")
+    return path

@@ -8,16 +8,14 @@ Run it alone with
         python3 -m pytest -q unittest/examples/test_readings.py
 """
 
-import json
 import os
 import shutil
-import subprocess
 import sys
 
 import numpy as np
 import pytest
 
-from asph_testutil import LMP_ASPH, PYTHON, SOURCE, clean_env, mpi_prefix
+from asph_testutil import SOURCE, run_smooth_example
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = SOURCE or os.path.dirname(os.path.dirname(HERE))
@@ -31,21 +29,7 @@ from asphtribo_tools.analysis import friction_analysis, load_series  # noqa: E40
 
 def slide(tmp, name, *args, np_=2, inp="in.smooth"):
     """Run examples/smooth's input (or ../common/in.resume) in tmp/name; the log."""
-    d = os.path.join(tmp, name)
-    os.makedirs(d, exist_ok=True)
-    for f in ("smooth-small.data", "smooth-small.groups", "in.smooth"):
-        shutil.copy(os.path.join(EX, "smooth", f), d)
-    cmd = mpi_prefix(np_) + [LMP_ASPH, "-in", inp, "-var", "common",
-                             os.path.join(EX, "common"), "-var", "pot", POT,
-                             "-log", "log.run", "-screen", "none"]
-    for k, v in zip(args[::2], args[1::2]):
-        cmd += ["-var", k, str(v)]
-    p = subprocess.run(cmd, cwd=d, capture_output=True, text=True, timeout=850,
-                       env=clean_env())
-    log = os.path.join(d, "log.run")
-    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:] + \
-        (open(log).read()[-3000:] if os.path.exists(log) else "")
-    return log
+    return run_smooth_example(os.path.join(tmp, name), args, np=np_, inp=inp)
 
 
 def tables(log):

@@ -23,14 +23,13 @@ Run it alone with
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
-from asph_testutil import LMP_ASPH, PYTHON, SOURCE, clean_env, mpi_prefix
+from asph_testutil import PYTHON, SOURCE, clean_env, run_smooth_example
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = SOURCE or os.path.dirname(os.path.dirname(HERE))
@@ -68,18 +67,7 @@ def analyze(log):
 def run(tmp_path_factory):
     if not os.path.exists(REFLOG):
         pytest.fail("reference log missing: " + REFLOG)
-    d = str(tmp_path_factory.mktemp("smooth"))
-    for f in ("in.smooth", "smooth-small.data", "smooth-small.groups"):
-        shutil.copy(os.path.join(EXAMPLE, f), d)
-    cmd = mpi_prefix(NP) + [LMP_ASPH, "-in", "in.smooth", "-var", "pot", POT,
-                            "-var", "common", os.path.join(SRC, "examples", "common"),
-                            "-log", "log.smooth", "-screen", "none"]
-    p = subprocess.run(cmd, cwd=d, capture_output=True, text=True, timeout=850,
-                       env=clean_env())
-    log = os.path.join(d, "log.smooth")
-    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:] + \
-        (open(log).read()[-3000:] if os.path.exists(log) else "")
-    return log
+    return run_smooth_example(str(tmp_path_factory.mktemp("smooth")), np=NP, log="log.smooth")
 
 
 def test_friction_statistics_match_reference(run):

@@ -16,15 +16,14 @@ physics/test_pair_reference.py.)"""
 
 import json
 import os
-import shutil
 import subprocess
 
 import numpy as np
 import pytest
 from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
 
-from asph_testutil import (LMP_ASPH, PYTHON, SOURCE, block_script, clean_env, expect_error,
-                           free_block, mpi_prefix, new_lammps, run_lmp)
+from asph_testutil import (PYTHON, SOURCE, block_script, clean_env, expect_error, free_block,
+                           new_lammps, run_lmp, run_smooth_example)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = SOURCE or os.path.dirname(os.path.dirname(HERE))
@@ -205,21 +204,8 @@ print "AFTER $(c_en[1]:%.15g) $(c_en[2]:%.15g) $(c_en[3]:%.15g) $(c_en[9]:%.15g)
 
 
 def sliding_run(tmp, np_):
-    ex = os.path.join(SRC, "examples")
-    d = os.path.join(tmp, "smooth")
-    os.makedirs(d)
-    for f in ("smooth-small.data", "smooth-small.groups", "in.smooth"):
-        shutil.copy(os.path.join(ex, "smooth", f), d)
-    cmd = mpi_prefix(np_) + [LMP_ASPH, "-in", "in.smooth", "-var", "reading", "paper-numbers",
-                             "-var", "slide", "0.06", "-var", "rsteps", "0", "-var", "every",
-                             "1", "-var", "common", os.path.join(ex, "common"), "-var", "pot",
-                             os.path.join(SRC, "potentials", "SiO2_alpha.asph"),
-                             "-log", "log.run", "-screen", "none"]
-    p = subprocess.run(cmd, cwd=d, capture_output=True, text=True, timeout=800,
-                       env=clean_env())
-    log = os.path.join(d, "log.run")
-    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
-    return log
+    return run_smooth_example(tmp, ("reading", "paper-numbers", "slide", 0.06, "rsteps", 0,
+                                    "every", 1), np=np_)
 
 
 def analyze_energy(log):
