@@ -12,7 +12,6 @@ import os
 import shutil
 import sys
 
-import numpy as np
 import pytest
 
 from asph_testutil import SOURCE, run_smooth_example
