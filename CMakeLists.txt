@@ -29,7 +29,7 @@ add_library(asphtribo_objs OBJECT ${ASPHTRIBO_SOURCES})
 set_target_properties(asphtribo_objs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(asphtribo_objs PUBLIC ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO ${LAMMPS_SRC}
                            ${MPI_CXX_INCLUDE_DIRS})
-target_compile_definitions(asphtribo_objs PUBLIC ${LAMMPS_SIZES} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX
+target_compile_definitions(asphtribo_objs PUBLIC ${LAMMPS_SIZES} ASPHTRIBO_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX
   ASPHTRIBO_INSTALL_POTENTIALS="${CMAKE_INSTALL_FULL_DATADIR}/asphtribo/potentials"
   ASPHTRIBO_SOURCE_POTENTIALS="${PROJECT_SOURCE_DIR}/potentials")
 target_link_libraries(asphtribo_objs PUBLIC Eigen3::Eigen)

@@ -10,8 +10,14 @@ endif()
 # A LAMMPS with the PLUGIN package, as a shared library, from the same source
 # (core + PLUGIN only); cached in the build tree, so later builds reuse it.
 option(ASPHTRIBO_PLUGIN_HOST "Build a LAMMPS with PLUGIN to test 'plugin load'" ON)
+set(ASPHTRIBO_PLUGIN_HOST_LMP "" CACHE FILEPATH
+    "An lmp with PLUGIN (shared library) to test 'plugin load' in; empty: build one")
+set(LAMMPS_PYTHON_DIR "" CACHE PATH
+    "Directory holding the lammps Python module of LAMMPS_LIBRARY; empty: the python3's own")
 set(PLUGIN_HOST_LMP "")
-if(ASPHTRIBO_PLUGIN_HOST)
+if(ASPHTRIBO_PLUGIN_HOST_LMP)
+  set(PLUGIN_HOST_LMP ${ASPHTRIBO_PLUGIN_HOST_LMP})
+elseif(ASPHTRIBO_PLUGIN_HOST)
   include(ExternalProject)
   set(_host ${CMAKE_BINARY_DIR}/lammps-plugin-host)
   ExternalProject_Add(lammps_plugin_host
@@ -28,8 +34,13 @@ if(ASPHTRIBO_PLUGIN_HOST)
   set(PLUGIN_HOST_LMP ${_host}/lmp)
 endif()
 
+set(_pydir "")
+if(LAMMPS_PYTHON_DIR)
+  set(_pydir "${LAMMPS_PYTHON_DIR}:")
+endif()
 set(ASPHTRIBO_TEST_ENV
-  "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/tools:${CMAKE_CURRENT_SOURCE_DIR}"
+  "PYTHONPATH=${_pydir}${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/tools:${CMAKE_CURRENT_SOURCE_DIR}"
+  "ASPHTRIBO_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER}"
   "ASPHTRIBO_BUILD=${CMAKE_BINARY_DIR}"
   "ASPHTRIBO_SOURCE=${PROJECT_SOURCE_DIR}"
   "ASPHTRIBO_LMP_ASPH=$<TARGET_FILE:lmp_asph>"

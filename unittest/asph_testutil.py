@@ -16,6 +16,42 @@ PLUGIN = os.environ.get("ASPHTRIBO_PLUGIN", "asphtriboplugin.so")
 PLUGIN_HOST_LMP = os.environ.get("ASPHTRIBO_PLUGIN_HOST_LMP", "")
 MPIEXEC = os.environ.get("ASPHTRIBO_MPIEXEC") or "mpirun"
 PYTHON = "/usr/bin/python3"
+# LAMMPS' version (YYYYMMDD) that this build is against; from 2022 on (tested: 4 Feb
+# 2025) PLUGIN unloads plugins at `clear` and LAMMPS_PLUGIN_PATH reloads them
+LAMMPS_VERSION = int(os.environ.get("ASPHTRIBO_LAMMPS_VERSION", "20210929"))
+NATIVE_PLUGIN_CLEAR = LAMMPS_VERSION >= 20220623
+
+
+def _local_rows_extract_atom():
+    """The tests read and write local atoms through lammps.numpy.extract_atom(name),
+    whose rows were nlocal up to LAMMPS 2024. Since 19 Nov 2024 the row count comes
+    from extract_atom_size(): nlocal + nghost for some properties, and in 4 Feb 2025
+    3 (a LAMMPS bug: LAMMPS_DOUBLE_2D returned as the size) for smd_data_9 and
+    smd_stress, i.e. G and S. Here the default row count is nlocal again (ntypes + 1
+    for mass), as it was; an explicit nelem is passed on unchanged."""
+    try:
+        from lammps import numpy_wrapper
+    except ImportError:
+        return
+    cls = numpy_wrapper.numpy_wrapper
+    if getattr(cls, "_asph_local_rows", False) or \
+            "extract_atom_size" not in cls.extract_atom.__code__.co_names:
+        return
+    original = cls.extract_atom
+
+    def extract_atom(self, name, dtype=numpy_wrapper.LAMMPS_AUTODETECT,
+                     nelem=numpy_wrapper.LAMMPS_AUTODETECT,
+                     dim=numpy_wrapper.LAMMPS_AUTODETECT):
+        if nelem == numpy_wrapper.LAMMPS_AUTODETECT:
+            nelem = self.lmp.extract_global("ntypes") + 1 if name == "mass" \
+                else self.lmp.extract_global("nlocal")
+        return original(self, name, dtype, nelem, dim)
+
+    cls.extract_atom = extract_atom
+    cls._asph_local_rows = True
+
+
+_local_rows_extract_atom()
 
 
 def clean_env():
@@ -33,16 +69,16 @@ def mpi_prefix(np):
     return [MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", str(np)]
 
 
-def run_lmp(script, np=1, exe=None, args=(), cwd=None, timeout=600):
-    """Run an input script (text) with lmp_asph (or `exe`); returns CompletedProcess
-    with .stdout/.stderr as text and .out = both."""
+def run_lmp(script, np=1, exe=None, args=(), cwd=None, timeout=600, env=None):
+    """Run an input script (text) with lmp_asph (or `exe`), with `env` added to the
+    environment; returns CompletedProcess with .stdout/.stderr as text and .out = both."""
     cwd = cwd or tempfile.mkdtemp(prefix="asph-")
     path = os.path.join(cwd, "in.test")
     with open(path, "w") as f:
         f.write(script)
     cmd = mpi_prefix(np) + [exe or LMP_ASPH, "-in", path, "-log", "none", *args]
     p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout,
-                       env=clean_env())
+                       env={**clean_env(), **(env or {})})
     p.out = p.stdout + p.stderr
     p.cwd = cwd
     return p

@@ -9,6 +9,7 @@
 #ifndef ASPHTRIBO_FILES_H
 #define ASPHTRIBO_FILES_H
 
+#include "asph_compat.h"
 #include "utils.h"
 
 #include <cstdlib>
@@ -31,8 +32,8 @@ inline std::string find_material_file(const std::string &name)
                               ""};
   for (const std::string &dir : dirs) {
     if (dir.empty()) continue;
-    path = LAMMPS_NS::utils::path_join(dir, name);
-    if (LAMMPS_NS::utils::file_is_readable(path)) return path;
+    path = asphtribo::compat::files::path_join(dir, name);
+    if (asphtribo::compat::files::file_is_readable(path)) return path;
   }
   return "";
 }

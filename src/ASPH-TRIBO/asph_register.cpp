@@ -3,6 +3,7 @@
 #include "asph_register.h"
 
 #include "asph_clear_hook.h"
+#include "asph_compat.h"
 #include "asph_shape.h"
 #include "atom_vec_asph.h"
 #include "command_plugin_shim.h"
@@ -144,7 +145,14 @@ int asphtribo::install_clear_hook()
 void asphtribo::load(LAMMPS *lmp, const char *how, void *regfunc, void *handle)
 {
   const int added = register_styles(lmp, regfunc, handle);
-  const int slots = install_clear_hook();
+#if ASPHTRIBO_LAMMPS_PLUGIN_AUTOLOAD
+  // LAMMPS 2022+: `clear` unloads every plugin, and LAMMPS_PLUGIN_PATH loads them
+  // again after it; a plugin follows that native life cycle, unhooked
+  const bool hook = strcmp(how, "plugin") != 0;
+#else
+  const bool hook = true;
+#endif
+  const int slots = hook ? install_clear_hook() : -1;
   if (lmp->comm->me != 0) return;
   utils::logmesg(lmp, "ASPH-TRIBO {} ({}{}): {}\n", VERSION, how,
                  added ? "" : ", styles present already", style_summary());

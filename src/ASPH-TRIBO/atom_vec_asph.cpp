@@ -2,6 +2,7 @@
 
 #include "atom_vec_asph.h"
 
+#include "asph_compat.h"
 #include "asph_layout.h"
 #include "atom.h"
 #include "error.h"
@@ -32,21 +33,20 @@ AtomVecASPH::AtomVecASPH(LAMMPS *lmp) : AtomVec(lmp)
 
   // fields_data_atom must match the Atoms section of data files:
   //   id type rho u x y z x0 y0 z0
-  // G and S are not in data files: LAMMPS 29Sep2021 reads at most 255
-  // characters of a data-file line, too few for 15 more doubles written exactly.
-  // Restart files carry them (exactly); after read_data, set G with asph_shape.
-  fields_grow = (char *) "rho drho esph desph vest x0 smd_data_9 smd_stress";
-  fields_copy = (char *) "rho drho esph desph vest x0 smd_data_9 smd_stress";
-  fields_comm = (char *) "rho esph vest smd_data_9 smd_stress";
-  fields_comm_vel = (char *) "rho esph vest smd_data_9 smd_stress";
-  fields_reverse = (char *) "drho desph";
-  fields_border = (char *) "rho esph vest x0 smd_data_9 smd_stress";
-  fields_border_vel = (char *) "rho esph vest x0 smd_data_9 smd_stress";
-  fields_exchange = (char *) "rho esph vest x0 smd_data_9 smd_stress";
-  fields_restart = (char *) "rho esph vest x0 smd_data_9 smd_stress";
-  fields_create = (char *) "rho drho esph desph vest x0 smd_data_9 smd_stress";
-  fields_data_atom = (char *) "id type rho esph x x0";
-  fields_data_vel = (char *) "id v";
+  // G and S do not fit on that line (LAMMPS reads at most 255 characters of a
+  // data-file line): they go into two fix property/atom sections (find_carrier).
+  asphtribo::compat::set_fields(fields_grow, "rho drho esph desph vest x0 smd_data_9 smd_stress");
+  asphtribo::compat::set_fields(fields_copy, "rho drho esph desph vest x0 smd_data_9 smd_stress");
+  asphtribo::compat::set_fields(fields_comm, "rho esph vest smd_data_9 smd_stress");
+  asphtribo::compat::set_fields(fields_comm_vel, "rho esph vest smd_data_9 smd_stress");
+  asphtribo::compat::set_fields(fields_reverse, "drho desph");
+  asphtribo::compat::set_fields(fields_border, "rho esph vest x0 smd_data_9 smd_stress");
+  asphtribo::compat::set_fields(fields_border_vel, "rho esph vest x0 smd_data_9 smd_stress");
+  asphtribo::compat::set_fields(fields_exchange, "rho esph vest x0 smd_data_9 smd_stress");
+  asphtribo::compat::set_fields(fields_restart, "rho esph vest x0 smd_data_9 smd_stress");
+  asphtribo::compat::set_fields(fields_create, "rho drho esph desph vest x0 smd_data_9 smd_stress");
+  asphtribo::compat::set_fields(fields_data_atom, "id type rho esph x x0");
+  asphtribo::compat::set_fields(fields_data_vel, "id v");
 
   setup_fields();
 }
@@ -113,7 +113,7 @@ void AtomVecASPH::data_atom_post(int i)
   for (int k = 0; k < 3; ++k)
     if (!std::isfinite(x0[i][k])) bad("an x0 component", x0[i][k], "must be finite");
 
-  // not in the data file: G unset (asph_shape sets it), S = 0
+  // G unset (asph_shape, or the data file's G section at init(), sets it), S = 0
   for (int k = 0; k < asphtribo::layout::NG; ++k) gmat[i][k] = 0.0;
   for (int k = 0; k < asphtribo::layout::NS; ++k) stress[i][k] = 0.0;
   drho[i] = desph[i] = 0.0;
@@ -121,11 +121,107 @@ void AtomVecASPH::data_atom_post(int i)
 }
 
 /* ----------------------------------------------------------------------
+   data files: the custom vectors d_asph_G11 ... d_asph_G33 (row-major) and
+   d_asph_Sxx d_asph_Syy d_asph_Szz d_asph_Sxy d_asph_Sxz d_asph_Syz, defined by
+   two fix property/atom (each section fits on a 255-character line)
+------------------------------------------------------------------------- */
+
+namespace {
+const char *const kCarrierG[asphtribo::layout::NG] = {
+    "asph_G11", "asph_G12", "asph_G13", "asph_G21", "asph_G22",
+    "asph_G23", "asph_G31", "asph_G32", "asph_G33"};
+const char *const kCarrierS[asphtribo::layout::NS] = {"asph_Sxx", "asph_Syy", "asph_Szz",
+                                                      "asph_Sxy", "asph_Sxz", "asph_Syz"};
+}    // namespace
+
+bool AtomVecASPH::find_carrier(double *g[], double *s[])
+{
+  int nfound = 0;
+  auto find = [&](const char *name) -> double * {
+    int flag = -1, cols = -1;
+    const int index = atom->find_custom(name, flag, cols);
+    if (index < 0) return nullptr;
+    if (flag != 1 || cols != 0)
+      error->all(FLERR, "atom_style asph: custom per-atom property {} must be a double vector "
+                 "(d_{} of fix property/atom)", name, name);
+    ++nfound;
+    return atom->dvector[index];
+  };
+  for (int k = 0; k < asphtribo::layout::NG; ++k) g[k] = find(kCarrierG[k]);
+  for (int k = 0; k < asphtribo::layout::NS; ++k) s[k] = find(kCarrierS[k]);
+  if (nfound == 0) return false;
+  if (nfound != asphtribo::layout::NG + asphtribo::layout::NS)
+    error->all(FLERR, "atom_style asph: {} of the 15 custom vectors d_asph_G11 ... d_asph_Syz "
+               "are defined; define all 15 (doc/atom_style_asph.md) or none", nfound);
+  return true;
+}
+
+/* ----------------------------------------------------------------------
+   write_data packs the atoms before it writes the fixes' sections: fill the
+   carrier from G and S then (pointers refreshed at the first atom)
+------------------------------------------------------------------------- */
+
+void AtomVecASPH::pack_data_pre(int i)
+{
+  if (i == 0) have_carrier = find_carrier(carrier_g, carrier_s);
+  if (!have_carrier) return;
+  for (int k = 0; k < asphtribo::layout::NG; ++k) carrier_g[k][i] = gmat[i][k];
+  for (int k = 0; k < asphtribo::layout::NS; ++k) carrier_s[k][i] = stress[i][k];
+}
+
+#if ASPHTRIBO_LAMMPS_2022
+/* ----------------------------------------------------------------------
+   the Atoms section, every double in the shortest form that reads back to it.
+   LAMMPS 2022+ writes per-atom scalars (here rho and u) with 16 significant
+   digits ({:.16}), which do not always give back the same double; 2021 wrote {}.
+   Columns (fields_data_atom + image flags): id type rho u x y z x0 y0 z0 ix iy iz
+------------------------------------------------------------------------- */
+
+void AtomVecASPH::write_data(FILE *fp, int n, double **buf)
+{
+  // types written as labels (write_data ... types labels): LAMMPS' own writer
+  if (atom->types_style == Atom::LABELS) {
+    AtomVec::write_data(fp, n, buf);
+    return;
+  }
+  for (int i = 0; i < n; i++) {
+    const double *b = buf[i];
+    utils::print(fp, "{} {}", ubuf(b[0]).i, ubuf(b[1]).i);
+    for (int k = 2; k < 10; ++k) utils::print(fp, " {}", b[k]);
+    utils::print(fp, " {} {} {}\n", ubuf(b[10]).i, ubuf(b[11]).i, ubuf(b[12]).i);
+  }
+}
+#endif
+
+/* ----------------------------------------------------------------------
+   after read_data: an atom whose G is unset (all 0, as data_atom_post leaves
+   it) takes G and S from the carrier, if that holds a G; asph_shape's G wins
+------------------------------------------------------------------------- */
+
+void AtomVecASPH::init()
+{
+  AtomVec::init();
+  have_carrier = find_carrier(carrier_g, carrier_s);
+  if (!have_carrier) return;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    bool unset = true, given = false;
+    for (int k = 0; k < asphtribo::layout::NG; ++k) {
+      unset = unset && gmat[i][k] == 0.0;
+      given = given || carrier_g[k][i] != 0.0;
+    }
+    if (!unset || !given) continue;
+    for (int k = 0; k < asphtribo::layout::NG; ++k) gmat[i][k] = carrier_g[k][i];
+    for (int k = 0; k < asphtribo::layout::NS; ++k) stress[i][k] = carrier_s[k][i];
+  }
+}
+
+/* ----------------------------------------------------------------------
    names for compute property/atom
 ------------------------------------------------------------------------- */
 
-int AtomVecASPH::property_atom(char *name)
+int AtomVecASPH::property_atom(asphtribo::compat::PropertyName arg)
 {
+  const char *name = &arg[0];
   if (strcmp(name, "rho") == 0) return 0;
   if (strcmp(name, "drho") == 0) return 1;
   if (strcmp(name, "u") == 0 || strcmp(name, "esph") == 0) return 2;

@@ -10,11 +10,17 @@
      x0    reference position (unwrapped) atom->x0
      vest  velocity extrapolated to the full step, for the pair style
    and the rates drho/dt (atom->drho) and du/dt (atom->desph), which are summed
-   over ghosts by reverse communication. */
+   over ghosts by reverse communication.
+   Data files: the Atoms line has no room for G and S (LAMMPS reads at most 255
+   characters of a line); they go into the sections of two fix property/atom
+   whose vectors have the names below, filled from G and S when write_data packs
+   the atoms, and copied into G and S at the next init() after read_data. */
 
 #ifndef LMP_ATOM_VEC_ASPH_H
 #define LMP_ATOM_VEC_ASPH_H
 
+#include "asph_compat.h"
+#include "asph_layout.h"
 #include "atom_vec.h"
 
 namespace LAMMPS_NS {
@@ -24,16 +30,27 @@ class AtomVecASPH : public AtomVec {
   AtomVecASPH(class LAMMPS *);
 
   void process_args(int, char **) override;
+  void init() override;
   void grow_pointers() override;
   void force_clear(int, size_t) override;
   void create_atom_post(int) override;
   void data_atom_post(int) override;
-  int property_atom(char *) override;
+  void pack_data_pre(int) override;
+#if ASPHTRIBO_LAMMPS_2022
+  void write_data(FILE *, int, double **) override;
+#endif
+  int property_atom(asphtribo::compat::PropertyName) override;
   void pack_property_atom(int, double *, int, int) override;
 
  private:
   double *rho, *drho, *esph, *desph;
   double **x0, **vest, **gmat, **stress;
+
+  // data files: G and S travel in the d_asph_* vectors of two fix property/atom
+  // (see doc/atom_style_asph.md); column k of G/S <-> carrier[k], or null
+  bool find_carrier(double *g[], double *s[]);
+  bool have_carrier = false;
+  double *carrier_g[asphtribo::layout::NG], *carrier_s[asphtribo::layout::NS];
 };
 
 }    // namespace LAMMPS_NS

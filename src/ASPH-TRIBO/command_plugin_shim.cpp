@@ -2,6 +2,7 @@
 
 #include "command_plugin_shim.h"
 
+#include "asph_compat.h"
 #include "asph_register.h"
 
 #include "comm.h"
@@ -19,7 +20,7 @@ void CommandPluginShim::command(int narg, char **arg)
   if (cmd == "load") {
     if (narg < 2) error->all(FLERR, "Illegal plugin load command: no file name");
     for (int i = 1; i < narg; ++i) {
-      if (utils::path_basename(arg[i]) != "asphtriboplugin.so")
+      if (asphtribo::compat::files::path_basename(arg[i]) != "asphtriboplugin.so")
         error->all(FLERR,
                    "plugin load {}: this LAMMPS was built without the PLUGIN package; "
                    "only asphtriboplugin.so (whose styles are built in) can be named here",

@@ -123,7 +123,7 @@ void FixTriboContact::init()
     error->all(FLERR, "fix tribo/contact: groups {} and {} overlap: {} atoms are in both "
                "(the first has ID {})", group->names[igroup], group2, nboth_all, first_all);
 
-  asphtribo::compat::request_full_list_fix(neighbor, this, instance_me, rcut + neighbor->skin);
+  asphtribo::compat::request_full_list_fix(neighbor, this, instance_me, rcut);
 }
 
 void FixTriboContact::init_list(int /*id*/, NeighList *ptr)

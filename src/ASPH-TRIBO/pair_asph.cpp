@@ -347,7 +347,8 @@ void PairASPH::check_atoms(double *semi_axis)
     if (asphtribo::layout::is_unset_G(g))
       error->one(FLERR,
                  "pair_style asph: atom {} has no kernel tensor G (all zero); set it with "
-                 "asph_shape or the Python module (data files do not carry G)",
+                 "asph_shape or the Python module, or read it from a data file with the two fix "
+                 "property/atom of doc/atom_style_asph.md",
                  atom->tag[i]);
     const char *why = asphtribo::layout::check_G(g);
     if (why)

@@ -64,7 +64,8 @@ def round_trip(write, read, seed):
 
 def test_data_file_round_trip_is_exact(tmp_path):
     # data files carry id type rho u x x0 and v exactly; G and S do not fit
-    # LAMMPS' 255-character data lines (documented) and come back unset / zero
+    # LAMMPS' 255-character data lines: without the carrier fixes (below) they
+    # come back unset / zero
     data = str(tmp_path / "asph.data")
     before, after = round_trip(f"write_data {data}", f"read_data {data}", seed=7)
     for name in ["id", "rho", "esph", "x", "x0", "v"]:
@@ -73,6 +74,70 @@ def test_data_file_round_trip_is_exact(tmp_path):
     # the Atoms section has the documented columns (+ 3 image flags)
     lines = open(data).read().split("Atoms # asph")[1].strip().splitlines()
     assert len(lines[0].split()) == 13 and max(len(l) for l in lines) < 255
+
+
+# G and S through data files: two fix property/atom (doc/atom_style_asph.md)
+CARRIER = ("fix asphG all property/atom " +
+           " ".join(f"d_asph_G{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)) + "\n" +
+           "fix asphS all property/atom " +
+           " ".join("d_asph_S" + c for c in ("xx", "yy", "zz", "xy", "xz", "yz")) + "\n")
+READ_CARRIER = "fix asphG NULL asphG fix asphS NULL asphS"
+LAMMPS_VERSION = int(os.environ.get("ASPHTRIBO_LAMMPS_VERSION", "20210929"))
+
+
+def carrier_round_trip(tmp_path, seed, after_read=""):
+    data = str(tmp_path / "gs.data")
+    lmp = new_lammps()
+    lmp.commands_string(block_script(n=3, extra=CARRIER))
+    fill_random(lmp, seed=seed)
+    before = per_tag(lmp)
+    lmp.command(f"write_data {data}")
+    lmp.command("clear")
+    lmp.commands_string("units micro\natom_style asph\natom_modify map array\n" + CARRIER +
+                        f"read_data {data} {READ_CARRIER}\n" + after_read + "run 0 post no\n")
+    after = per_tag(lmp)
+    lmp.close()
+    return before, after, open(data).read()
+
+
+# 29 Sep 2021 cannot: its fix property/atom writes "%g" (6 digits), and its read_data
+# skips the header of a fix section that follows another fix section
+NO_CARRIER = pytest.mark.skipif(LAMMPS_VERSION < 20220623, reason="LAMMPS 29 Sep 2021: "
+                                "data files cannot carry G and S (doc/atom_style_asph.md)")
+
+
+@NO_CARRIER
+def test_data_file_carries_G_and_S_with_the_carrier_fixes(tmp_path):
+    before, after, text = carrier_round_trip(tmp_path, seed=5)
+    assert before["smd_data_9"].any() and before["smd_stress"].any()
+    # every field exactly: fix property/atom writes the shortest exact form ({fmt}
+    # "{}"), and so does the atom style for rho and u
+    for name in ["id"] + list(FIELDS):
+        np.testing.assert_array_equal(after[name], before[name], err_msg=name)
+    # each section's line fits LAMMPS' 255 characters
+    for sec in ("asphG", "asphS"):
+        body = text.split("\n" + sec)[1].split("\n\n")[1]
+        assert max(len(l) for l in body.splitlines()) < 255, sec
+
+
+@NO_CARRIER
+def test_data_file_G_is_overridden_by_asph_shape(tmp_path):
+    # an atom whose G was set after read_data keeps it: the carrier only fills unset G
+    before, after, _ = carrier_round_trip(tmp_path, seed=6,
+                                          after_read="asph_shape all 0.2 0.2 0.1 0 0 0\n")
+    g = after["smd_data_9"]
+    assert g.any() and (g == g[0]).all()          # one shape for all: asph_shape's
+    assert not np.isin(g, before["smd_data_9"]).all(axis=1).any()
+    assert not after["smd_stress"].any()          # S stays as read_data left it (0)
+
+
+def test_data_file_carrier_errors(tmp_path):
+    part = "fix asphG all property/atom d_asph_G11 d_asph_G12\n"
+    expect_error(block_script(n=2, extra=part) + "run 0\n",
+                 r"atom_style asph: 2 of the 15 custom vectors .* define all 15")
+    wrong = "fix asphG all property/atom i_asph_G11\n"
+    expect_error(block_script(n=2, extra=wrong) + "run 0\n",
+                 r"custom per-atom property asph_G11 must be a double vector")
 
 
 def test_restart_round_trip_is_exact(tmp_path):
@@ -133,8 +198,8 @@ def test_good_data_line_reads(tmp_path):
 
 
 @pytest.mark.parametrize("line,pattern", [
-    (GOOD.rsplit(" ", 1)[0], r"Incorrect atom format in data file"),                 # 9 columns
-    (GOOD + " 7", r"Incorrect atom format in data file"),                            # 11 columns
+    (GOOD.rsplit(" ", 1)[0], r"Incorrect (atom )?format in (Atoms section of )?data file"),            # 9 columns
+    (GOOD + " 7", r"Incorrect (atom )?format in (Atoms section of )?data file"),                       # 11 columns
     (GOOD.replace("2.648", "-1.0", 1), r"atom 1 has rho = -1 \(must be > 0\)"),
     (GOOD.replace("2.648", "0", 1), r"atom 1 has rho = 0 \(must be > 0\)"),
     (GOOD.replace("2.648 0.0", "2.648 -0.5", 1), r"atom 1 has u = -0.5 \(must be >= 0\)"),

@@ -1,5 +1,9 @@
 """The three ways of loading ASPH-TRIBO, each before and after `clear`:
-plugin load in a LAMMPS with PLUGIN, the drop-in lmp_asph, and Python."""
+plugin load in a LAMMPS with PLUGIN, the drop-in lmp_asph, and Python.
+LAMMPS 29 Sep 2021 drops plugin styles at `clear`: the package registers them
+again (a hook on LAMMPS::post_create). From 2022 on (tested: 4 Feb 2025) `clear`
+unloads every plugin and LAMMPS_PLUGIN_PATH loads them again: the plugin follows
+that native life cycle; lmp_asph and the Python module keep the hook."""
 
 import os
 import re
@@ -7,8 +11,9 @@ import shutil
 
 import pytest
 
-from asph_testutil import (LMP_ASPH, PLUGIN, PLUGIN_HOST_LMP, block_script, expect_error,
-                           new_lammps, run_lmp, run_python)
+from asph_testutil import (LAMMPS_VERSION, LMP_ASPH, NATIVE_PLUGIN_CLEAR, PLUGIN,
+                           PLUGIN_HOST_LMP, block_script, expect_error, new_lammps, run_lmp,
+                           run_python)
 
 # one asph system, run, `clear`, a second one: only works if the styles survive clear
 RUN = block_script(n=3) + """
@@ -56,21 +61,51 @@ def test_lmp_asph_has_same_command_line_as_lmp():
 @pytest.mark.skipif(not PLUGIN_HOST_LMP or not os.path.exists(PLUGIN_HOST_LMP),
                     reason="no LAMMPS with PLUGIN was built (ASPHTRIBO_PLUGIN_HOST=OFF)")
 class TestPluginLoad:
+    # 2022+: the plugin's directory in LAMMPS_PLUGIN_PATH is how plugins outlive `clear`
+    ENV = {"LAMMPS_PLUGIN_PATH": os.path.dirname(os.path.abspath(PLUGIN))} \
+        if NATIVE_PLUGIN_CLEAR else {}
+
+    def test_host_version(self):
+        # the host is the LAMMPS this build is against
+        p = run_lmp("info configuration\n", exe=PLUGIN_HOST_LMP)
+        assert p.returncode == 0 and f" / {LAMMPS_VERSION}" in p.out, p.out[-2000:]
+
     def test_before_and_after_clear(self):
-        p = run_lmp(SCRIPT, exe=PLUGIN_HOST_LMP)
+        p = run_lmp(SCRIPT, exe=PLUGIN_HOST_LMP, env=self.ENV)
         check_two_runs(p)
-        assert "ASPH-TRIBO" in p.out and "(plugin)" in p.out
+        assert "ASPH-TRIBO" in p.out and "(plugin" in p.out
 
     def test_parameter_loop_with_clear(self):
-        check_two_runs(run_lmp(LOOP, exe=PLUGIN_HOST_LMP), n=3)
+        check_two_runs(run_lmp(LOOP, exe=PLUGIN_HOST_LMP, env=self.ENV), n=3)
 
     def test_without_plugin_load_the_style_is_unknown(self):
         # the host really lacks the styles: the tests above are not vacuous
         expect_error(RUN, r"Unrecognized atom style 'asph'", exe=PLUGIN_HOST_LMP)
 
     def test_plugin_on_two_ranks(self):
-        p = run_lmp(SCRIPT, exe=PLUGIN_HOST_LMP, np=2)
+        p = run_lmp(SCRIPT, exe=PLUGIN_HOST_LMP, np=2, env=self.ENV)
         check_two_runs(p)
+
+    @pytest.mark.skipif(not NATIVE_PLUGIN_CLEAR, reason="LAMMPS 2021 has no LAMMPS_PLUGIN_PATH")
+    def test_auto_load_at_start_and_after_clear(self):
+        # no `plugin load` at all: LAMMPS loads *plugin.so from the path itself
+        p = run_lmp(RUN + "clear\n" + RUN, exe=PLUGIN_HOST_LMP, env=self.ENV)
+        check_two_runs(p)
+        assert p.out.count("Loaded 1 plugins from") >= 2, p.out[-3000:]
+
+    @pytest.mark.skipif(not NATIVE_PLUGIN_CLEAR, reason="LAMMPS 2021 keeps no plugin list")
+    def test_native_clear_unloads_without_the_path(self):
+        # LAMMPS' own semantics: `clear` unloads plugins that were loaded by hand
+        p = run_lmp(SCRIPT, exe=PLUGIN_HOST_LMP)
+        assert p.returncode != 0 and p.out.count("natoms=27") == 1
+        assert "Unrecognized atom style 'asph'" in p.out
+
+    @pytest.mark.skipif(not NATIVE_PLUGIN_CLEAR, reason="LAMMPS 2021: tested as lmp_asph's shim")
+    def test_native_plugin_list_and_unload(self):
+        p = run_lmp(f"plugin load {PLUGIN}\nplugin list\nplugin unload pair asph\n"
+                    "pair_style asph\n", exe=PLUGIN_HOST_LMP)
+        assert "pair style plugin asph" in p.out and "fix style plugin tribo/spring" in p.out
+        assert p.returncode != 0 and "Unrecognized pair style 'asph'" in p.out
 
 
 def test_python_before_and_after_clear():
@@ -93,6 +128,13 @@ lmp.close()
     assert "round 0 27" in p.out and "round 1 27" in p.out and "file 27" in p.out
 
 
+def test_python_uses_this_builds_lammps():
+    # the lammps module the tests import is the LAMMPS this build is against
+    p = run_python("import asphtribo\nlmp = asphtribo.lammps(cmdargs=['-log', 'none', "
+                   "'-screen', 'none'])\nprint('version', lmp.version())\n")
+    assert p.returncode == 0 and f"version {LAMMPS_VERSION}" in p.out, p.out[-2000:]
+
+
 def test_python_load_rejects_non_instance():
     p = run_python("import asphtribo\nasphtribo.load(object())\n")
     assert p.returncode != 0 and "expected an open lammps.lammps() instance" in p.out
@@ -105,6 +147,8 @@ def test_debian_lmp_lacks_the_style():
     expect_error(RUN, r"Unrecognized atom style 'asph'", exe=lmp)
 
 
+@pytest.mark.skipif(NATIVE_PLUGIN_CLEAR, reason="this LAMMPS has PLUGIN: lmp_asph uses its "
+                    "own plugin command (TestPluginLoad)")
 def test_plugin_shim_errors():
     expect_error("plugin load /tmp/other.so\n", r"plugin load /tmp/other.so: .*without the PLUGIN")
     expect_error("plugin unload pair asph\n", r"plugin unload: .*cannot be unloaded")
