@@ -12,7 +12,8 @@ include(GNUInstallDirs)
 option(ASPHTRIBO_ENABLE_TESTS "Build the tests (and, for them, a LAMMPS with PLUGIN)" ON)
 set(LAMMPS_SOURCE_DIR "" CACHE PATH
     "LAMMPS source tree (top or src/) whose headers to build against; empty: fetch Debian's source of the installed lammps")
-set(LAMMPS_LIBRARY "" CACHE FILEPATH "liblammps to link lmp_asph against; empty: the system's")
+set(LAMMPS_LIBRARY "" CACHE FILEPATH "liblammps to link lmp_asph against; empty: LAMMPS_DIR's, or the system's")
+set(LAMMPS_DIR "" CACHE PATH "lib/cmake/LAMMPS of an installed LAMMPS (CMake install) to link lmp_asph against")
 set(LAMMPS_SIZES "LAMMPS_SMALLBIG" CACHE STRING "Integer sizes LAMMPS was built with (LAMMPS_SMALLBIG, LAMMPS_BIGBIG, LAMMPS_SMALLSMALL)")
 set(Python3_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH "python3 that has the lammps module (Debian's python3-lammps)")
 
@@ -57,12 +58,19 @@ set_target_properties(asphtriboplugin PROPERTIES PREFIX "" POSITION_INDEPENDENT_
 # drop-in executable for LAMMPS libraries without PLUGIN
 if(LAMMPS_LIBRARY)
   set(_liblammps ${LAMMPS_LIBRARY})
+elseif(LAMMPS_DIR)
+  # an installed LAMMPS (its lib/cmake/LAMMPS); the headers still come from a source
+  # tree of the same version (an install has only some of them)
+  find_package(LAMMPS CONFIG REQUIRED)
+  set(_liblammps LAMMPS::lammps)
 else()
   find_library(_liblammps NAMES lammps REQUIRED)
 endif()
 message(STATUS "lmp_asph links ${_liblammps}")
 add_executable(lmp_asph src/ASPH-TRIBO/lmp_asph_main.cpp)
 target_link_libraries(lmp_asph PRIVATE asphtribo_objs ${_liblammps} MPI::MPI_CXX ${CMAKE_DL_LIBS})
+# an installed lmp_asph finds a liblammps outside the system's paths where it was linked
+set_target_properties(lmp_asph PROPERTIES INSTALL_RPATH_USE_LINK_PATH TRUE)
 
 # Python module: the package's .py files plus _config.py saying where the plugin is
 set(ASPHTRIBO_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE PATH

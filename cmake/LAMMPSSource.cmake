@@ -10,6 +10,10 @@ if(LAMMPS_SOURCE_DIR)
   else()
     message(FATAL_ERROR "LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR} has no lammps.h in it or in its src/")
   endif()
+elseif(LAMMPS_DIR)
+  message(FATAL_ERROR "LAMMPS_DIR names another LAMMPS than the installed "
+          "Debian one: set LAMMPS_SOURCE_DIR to a source tree of that LAMMPS version as well "
+          "(the headers the styles need; an install has only some of them)")
 else()
   set(_cache "${CMAKE_BINARY_DIR}/_lammps_source")
   execute_process(COMMAND sh ${PROJECT_SOURCE_DIR}/cmake/fetch-lammps-source.sh "${_cache}"

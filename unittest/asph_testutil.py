@@ -19,7 +19,11 @@ PYTHON = "/usr/bin/python3"
 # LAMMPS' version (YYYYMMDD) that this build is against; from 2022 on (tested: 4 Feb
 # 2025) PLUGIN unloads plugins at `clear` and LAMMPS_PLUGIN_PATH reloads them
 LAMMPS_VERSION = int(os.environ.get("ASPHTRIBO_LAMMPS_VERSION", "20210929"))
+# where that LAMMPS' own lammps Python module is (empty: the python3's own)
+LAMMPS_PYTHON_DIR = os.environ.get("ASPHTRIBO_LAMMPS_PYTHON_DIR", "")
 NATIVE_PLUGIN_CLEAR = LAMMPS_VERSION >= 20220623
+# C++ exceptions always on (8 Feb 2023+): a LAMMPS error raises in Python, not exit
+EXCEPTIONS = LAMMPS_VERSION >= 20230208
 
 
 def _local_rows_extract_atom():
@@ -89,7 +93,8 @@ def run_python(code, np=1, cwd=None, timeout=600):
     cwd = cwd or tempfile.mkdtemp(prefix="asph-")
     path = os.path.join(cwd, "script.py")
     with open(path, "w") as f:
-        f.write(code)
+        # the child's extract_atom gives local rows too (_local_rows_extract_atom)
+        f.write("import asph_testutil  # noqa: F401\n" + code)
     p = subprocess.run(mpi_prefix(np) + [PYTHON, path], cwd=cwd, capture_output=True,
                        text=True, timeout=timeout, env=clean_env())
     p.out = p.stdout + p.stderr

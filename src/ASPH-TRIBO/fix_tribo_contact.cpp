@@ -17,6 +17,8 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "force.h"
+#include "pair.h"
 #include "group.h"
 #include "memory.h"
 #include "neigh_list.h"
@@ -123,6 +125,17 @@ void FixTriboContact::init()
     error->all(FLERR, "fix tribo/contact: groups {} and {} overlap: {} atoms are in both "
                "(the first has ID {})", group->names[igroup], group2, nboth_all, first_all);
 
+  // the list reaches rcut + skin only if ghost atoms do (checked here, before LAMMPS
+  // 2022+'s own, terser check of the same in Neighbor::init); force->init() has set
+  // the pair's cutforce, from which Neighbor takes its cutoff + skin
+  const double cutpair = force->pair ? force->pair->cutforce : 0.0;
+  const double cutghost = MAX(cutpair > 0.0 ? cutpair + neighbor->skin : 0.0, comm->cutghostuser);
+  const double need = rcut + neighbor->skin;
+  if (need > cutghost)
+    error->all(FLERR, "fix tribo/contact: rcut + skin = {} exceeds the ghost-atom cutoff {} "
+               "(pair cutoff + skin, or comm_modify cutoff); use comm_modify cutoff {} or more",
+               need, cutghost, need);
+
   asphtribo::compat::request_full_list_fix(neighbor, this, instance_me, rcut);
 }
 
@@ -132,18 +145,11 @@ void FixTriboContact::init_list(int /*id*/, NeighList *ptr)
 }
 
 /* ----------------------------------------------------------------------
-   the list reaches rcut + skin only if ghost atoms do: check that, then
    the forces of the set-up
 ------------------------------------------------------------------------- */
 
 void FixTriboContact::setup(int vflag)
 {
-  const double cutghost = MAX(neighbor->cutneighmax, comm->cutghostuser);
-  const double need = rcut + neighbor->skin;
-  if (need > cutghost)
-    error->all(FLERR, "fix tribo/contact: rcut + skin = {} exceeds the ghost-atom cutoff {} "
-               "(pair cutoff + skin, or comm_modify cutoff); use comm_modify cutoff {} or more",
-               need, cutghost, need);
   // contacts form between bodies in relative motion: a list kept `delay` steps
   // misses pairs once they move more than skin/2 in that time
   if ((neighbor->delay > 0 || neighbor->every > 1) && !warned_delay++ && comm->me == 0)

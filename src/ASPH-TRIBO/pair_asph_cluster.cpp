@@ -144,8 +144,13 @@ namespace pairkernel {
               if (!(d2 < r * r)) continue;
               unsigned char rule = 0;
               if (newton && B >= nclocal) {
-                if (bb[3] < ba[0]) continue;    // every j below every i in x
-                rule = !(bb[0] > ba[3]);        // not every j above every i
+                // decided for the list's lifetime: until the next rebuild atoms move
+                // less than skin/2 each, so an x order is settled here only if the
+                // boxes are more than skin apart (found with 4 ranks on LAMMPS 2025,
+                // whose ghost clusters differ: a pair whose x order flipped between
+                // rebuilds was skipped by both ranks)
+                if (bb[3] < ba[0] - skin) continue;    // every j below every i in x
+                rule = !(bb[0] > ba[3] + skin);        // not every j above every i
               }
               jc.push_back(B);
               jrule.push_back(rule);

@@ -6,7 +6,7 @@ import subprocess
 
 import pytest
 
-from asph_testutil import BUILD, PLUGIN_HOST_LMP, SOURCE, clean_env, run_lmp
+from asph_testutil import BUILD, LAMMPS_PYTHON_DIR, PLUGIN_HOST_LMP, SOURCE, clean_env, run_lmp
 
 SCRIPT = """plugin load {plugin}
 units micro
@@ -84,7 +84,8 @@ def test_installed_python_module(prefix, tmp_path):
         "region b block 0 2 0 2 0 2\\ncreate_box 1 b\\ncreate_atoms 1 box''')\n"
         "print('natoms', int(lmp.get_natoms()))\n")
     env = clean_env()
-    env["PYTHONPATH"] = pydir           # the installed module only, not the build tree's
+    # the installed module only, not the build tree's (and that LAMMPS' lammps module)
+    env["PYTHONPATH"] = ":".join(d for d in (LAMMPS_PYTHON_DIR, pydir) if d)
     env.pop("ASPHTRIBO_PLUGIN", None)
     p = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True, env=env,
                        cwd=str(tmp_path))

@@ -22,7 +22,7 @@ import re
 
 import pytest
 
-from asph_testutil import run_lmp, run_python
+from asph_testutil import NATIVE_PLUGIN_CLEAR, run_lmp, run_python
 
 import foundation.test_atom_style as fas
 import foundation.test_loading as fload
@@ -90,11 +90,13 @@ MAT = "alpha_W 0.1\nh_cr 1.4\nalpha_Pi 2\nbeta_Pi 5\neps 0.01\nshear 4.691e7\n"
 MATRUN = pbase() + "pair_style asph file mat.asph\n"
 
 # restart files: made once per session from a good one (see restart_bytes)
+# LAMMPS 2022+'s words for a cut restart file
+CUT = r"Incomplete or corrupted LAMMPS restart file"
 RESTART_CUTS = {
     "restart: truncated to 10 bytes": (lambda r: r[:10], r"Invalid LAMMPS restart file"),
-    "restart: truncated to 100 bytes": (lambda r: r[:100], r"Unexpected end of file|Invalid"),
-    "restart: truncated at 1/3": (lambda r: r[:len(r) // 3], r"Unexpected end of file"),
-    "restart: truncated at 95%": (lambda r: r[:int(len(r) * 0.95)], r"Unexpected end of file"),
+    "restart: truncated to 100 bytes": (lambda r: r[:100], r"Unexpected end of file|Invalid|" + CUT),
+    "restart: truncated at 1/3": (lambda r: r[:len(r) // 3], r"Unexpected end of file|" + CUT),
+    "restart: truncated at 95%": (lambda r: r[:int(len(r) * 0.95)], r"Unexpected end of file|" + CUT),
     "restart: empty": (lambda r: b"", r"Invalid LAMMPS restart file"),
     "restart: a text file": (lambda r: DATA.encode(), r"Invalid LAMMPS restart file"),
     "restart: bad magic": (lambda r: b"X" + r[1:], r"Invalid LAMMPS restart file"),
@@ -110,7 +112,7 @@ CASES = [
     ("data: missing file", "units micro\natom_style asph\nread_data nosuch.data\n",
      r"Cannot open file nosuch\.data", {}),
     ("data: empty", READ, r"Unexpected end of data file", {"bad.data": ""}),
-    ("data: header only", READ, r"No atoms in data file", {"bad.data": "".join(DL[:5])}),
+    ("data: header only", READ, r"No atoms in data file|No valid atoms found in data file", {"bad.data": "".join(DL[:5])}),
     ("data: Atoms section cut", READ, r"Incorrect atom format in data file|Unexpected end",
      {"bad.data": "".join(DL[:AI + 3])}),
     ("data: Velocities section cut", READ,
@@ -131,7 +133,7 @@ CASES = [
      {"bad.data": data_line(AI, 3, "nan")}),
     ("data: rho < 0", READ, r"atom 2 has rho = -2 \(must be > 0\)",
      {"bad.data": data_line(AI + 1, 2, "-2")}),
-    ("data: atom type 5", READ, r"Invalid atom type in Atoms section of data file",
+    ("data: atom type 5", READ, r"Invalid atom type (\d+ )?in Atoms section of data file",
      {"bad.data": data_line(AI, 1, "5")}),
     ("data: duplicate atom ID", READ, r"Duplicate atom IDs exist",
      {"bad.data": data_line(AI + 7, 0, "1")}),
@@ -163,7 +165,7 @@ CASES = [
      .replace("0 3 0 3 0 3", "0 3 0 3 -0.5 0.5").replace("boundary s s s", "boundary s s p")
      + SHAPE + PAIR + "run 0", r"pair_style asph is 3-d only", {}),
     ("pair: coeff before style", pbase() + "pair_coeff * * 4.5",
-     r"Pair_coeff command before pair_style is defined", {}),
+     r"Pair_coeff command before pair_style is defined|Pair_coeff command without a pair style", {}),
     ("coeff: cutoff 0", pbase() + "pair_style asph shear 1\npair_coeff 1 1 0",
      r"pair_coeff for pair_style asph: cutoff = '0' must be a number > 0", {}),
     ("coeff: cutoff inf", pbase() + "pair_style asph shear 1\npair_coeff 1 1 inf",
@@ -318,9 +320,31 @@ def restart_bytes(tmp_path_factory):
     return (d / "good.restart").read_bytes()
 
 
+# not errors from LAMMPS 2022 on (tested: 4 Feb 2025), by LAMMPS' own design
+NOT_ERRORS_2022 = {
+    "coeff: I > J": "LAMMPS 2022+ swaps I > J before the pair style sees them "
+                    "(test_pair_coeff_i_greater_than_j_is_swapped)",
+    "plugin: list with argument": "lmp_asph uses LAMMPS' own plugin command (it has PLUGIN)",
+    "plugin: unload without style": "lmp_asph uses LAMMPS' own plugin command (it has PLUGIN)",
+    "plugin: load two files": "lmp_asph uses LAMMPS' own plugin command (it has PLUGIN)",
+}
+
+
+@pytest.mark.skipif(not NATIVE_PLUGIN_CLEAR, reason="LAMMPS 2021 passes I > J to the style")
+def test_pair_coeff_i_greater_than_j_is_swapped():
+    # the (1, 2) coefficient is missing without `pair_coeff 2 1`, and set by it
+    coeffs = "pair_style asph shear 1\npair_coeff 1 1 3\npair_coeff 2 2 3\n"
+    check_clean_error(run_lmp(B2 + SHAPE + coeffs + "run 0 post no\n"),
+                      r"pair_style asph: no pair_coeff for atom types 1 2")
+    p = run_lmp(B2 + SHAPE + coeffs + "pair_coeff 2 1 3\nrun 0 post no\n")
+    assert p.returncode == 0 and "ERROR" not in p.out, p.out[-2000:]
+
+
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
 def test_bad_input(case, tmp_path):
     name, script, pattern, files = case
+    if NATIVE_PLUGIN_CLEAR and name in NOT_ERRORS_2022:
+        pytest.skip(NOT_ERRORS_2022[name])
     for fname, text in files.items():
         (tmp_path / fname).write_text(text)
     check_clean_error(run_lmp(script + "\n", cwd=str(tmp_path)), pattern)

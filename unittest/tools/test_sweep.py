@@ -19,6 +19,8 @@ if TOOLS not in sys.path:
 from asphtribo_tools import sweep as S  # noqa: E402
 
 PY = "/usr/bin/python3"
+# C++ exceptions always on in LAMMPS 8 Feb 2023+ (asph_testutil.EXCEPTIONS)
+EXCEPTIONS = int(os.environ.get("ASPHTRIBO_LAMMPS_VERSION", "20210929")) >= 20230208
 MPIEXEC = os.environ.get("ASPHTRIBO_MPIEXEC") or "mpirun"
 
 # Plain LAMMPS (pair_style zero): the sweep's own logic, independent of the package.
@@ -241,19 +243,24 @@ def test_under_mpirun_all_ranks_run_rank0_writes_and_a_failure_is_resumed(tmp_pa
     out = os.path.join(tmp, "m.csv")
     args = mpi(2) + sweep_cmd(inp, "-v", "w", "4", "abc", "6", "-o", out, "-r", "y",
                               "-s", "x", "2", *sargs(common, ["w"]))
-    # w = abc: the LAMMPS error ends the MPI job after point 1
+    # w = abc: the LAMMPS error ends the MPI job after point 1 (no C++ exceptions)
     p = subprocess.run(args, cwd=tmp, capture_output=True, text=True, env=clean_env(),
                        timeout=120)
-    assert p.returncode != 0
-    assert [x["w"] for x in rows(out)] == ["4"]
     assert p.stdout.count("[1/3] w=4 ok") == 1                 # rank 0 alone reports
-    # restarted: the failed point is recorded from its log, the last one runs
-    p = subprocess.run(args, cwd=tmp, capture_output=True, text=True, env=clean_env(),
-                       timeout=120)
+    if EXCEPTIONS:
+        # LAMMPS 2023+: the error raises on every rank; the sweep records it, goes on
+        assert p.returncode == 0, p.stdout + p.stderr
+    else:
+        assert p.returncode != 0
+        assert [x["w"] for x in rows(out)] == ["4"]
+        # restarted: the failed point is recorded from its log, the last one runs
+        p = subprocess.run(args, cwd=tmp, capture_output=True, text=True, env=clean_env(),
+                           timeout=120)
     r = rows(out)
     assert [x["w"] for x in r] == ["4", "abc", "6"], p.stdout + p.stderr
     assert [x["status"] for x in r] == ["ok", "failed", "ok"]
-    assert "recorded on restart" in r[1]["error"] and "abc" in r[1]["error"]
+    assert "abc" in r[1]["error"]
+    assert EXCEPTIONS or "recorded on restart" in r[1]["error"]
     assert float(r[2]["y"]) == pytest.approx(2 / 3, rel=1e-14)
     for x in (r[0], r[2]):
         assert "on 2 procs" in open(os.path.join(tmp, x["log"])).read()

@@ -69,7 +69,7 @@ CASES = [
     ("spring: respa", base() + SPR + "run_style respa 2 2\nrun 0",
      r"fix tribo/spring does not support run_style respa"),
     ("spring: reset_timestep", base() + SPR + "reset_timestep 100",
-     r"Cannot reset timestep with a time-dependent fix defined"),
+     r"Cannot reset timestep with (a )?time-dependent fix (tribo/spring )?defined"),
     # fix tribo/damp
     ("damp: too few", base() + "fix d top tribo/damp 1000 0 0",
      r"fix tribo/damp: too few arguments; usage: fix ID group tribo/damp gamma Vx Vy Vz"),
