@@ -248,8 +248,9 @@ def test_under_mpirun_all_ranks_run_rank0_writes_and_a_failure_is_resumed(tmp_pa
                        timeout=120)
     assert p.stdout.count("[1/3] w=4 ok") == 1                 # rank 0 alone reports
     if EXCEPTIONS:
-        # LAMMPS 2023+: the error raises on every rank; the sweep records it, goes on
-        assert p.returncode == 0, p.stdout + p.stderr
+        # LAMMPS 2023+: the error raises on every rank; the sweep records it, goes on,
+        # and ends with a non-zero status for the failed point
+        assert p.returncode != 0 and "done: 3 points run" in p.stdout + p.stderr
     else:
         assert p.returncode != 0
         assert [x["w"] for x in rows(out)] == ["4"]
