@@ -88,13 +88,6 @@ def tables(path):
     return [t for t in read_log(path) if len(t["data"])]
 
 
-def lammps_version(path):
-    """'29 Sep 2021 - Update 2', ... from a log's first line"""
-    with open(path) as f:
-        head = f.readline()
-    return head[head.find("(") + 1:head.rfind(")")]
-
-
 def test_thermo_values_match_reference_to_roundoff(run):
     got, want = tables(run), tables(REFLOG)
     assert [t["columns"] for t in got] == [t["columns"] for t in want]
@@ -108,16 +101,9 @@ def test_thermo_values_match_reference_to_roundoff(run):
         rows = sorted(set([0, len(w["data"]) // 3, 2 * len(w["data"]) // 3,
                            len(w["data"]) - 1]))
         # round-off: 1e-7 relative, or 1e-7 of the quantity's scale for values near zero
-        # (F_fri and mu at rest are ~1e-13 and ~1e-17, round-off of forces ~1e3 nN)
+        # (F_fri and mu at rest are ~1e-13 and ~1e-17, round-off of forces ~1e3 nN,
+        # which another LAMMPS version, summing in another order, changes)
         atol = 1e-7 * np.array([scale[c] for c in w["columns"]])
-        if lammps_version(run) != lammps_version(REFLOG):
-            # another LAMMPS orders ghosts, hence the pair sums, differently: round-off
-            # of 1e-16 grows over the 2600 steps, to < 3e-8 of each quantity's scale,
-            # except in three energy terms that are small sums of cancelling parts
-            # (Q_out, U, Q_visc: 1e-4 of their scale; measured 2.4e-6 to 1.7e-5 on
-            # 4 Feb 2025 against the 29 Sep 2021 reference)
-            atol *= np.array([1e3 if c in ("c_en[3]", "c_en[5]", "c_en[9]") else 1.0
-                              for c in w["columns"]])
         for r in rows:
             bad = np.abs(g["data"][r] - w["data"][r]) > 1e-7 * np.abs(w["data"][r]) + atol
             assert not bad.any(), "row %d of the table %s:\n got %s\nwant %s" % (
