@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # Build a LAMMPS to build and test ASPH-TRIBO against, from Debian's source package:
-# core + PLUGIN (+ EXTRA-PAIR, whose lj/smooth/linear a test uses, as Debian's LAMMPS has it),
-# shared library, MPI, Release, with its Python module. Cached: a
+# core + PLUGIN, shared library, MPI, Release, with its Python module. Cached: a
 # second call with the same DEST and version does nothing.
 #   usage: tools/build-lammps.sh DEST [VERSION SUITE]
 #   default VERSION SUITE: 20250204+dfsg.1-2 trixie (LAMMPS 4 Feb 2025, Debian 13),
@@ -27,7 +26,7 @@ src="$dest/source/lammps"
 jobs=${ASPHTRIBO_JOBS:-$(nproc)}
 echo "build-lammps: configuring $(sed -n 's/.*LAMMPS_VERSION "\(.*\)".*/\1/p' "$src/src/version.h") in $dest/build"
 cmake -S "$src/cmake" -B "$dest/build" -DCMAKE_BUILD_TYPE=Release \
-  -DBUILD_SHARED_LIBS=ON -DPKG_PLUGIN=ON -DPKG_EXTRA-PAIR=ON -DBUILD_MPI=ON -DBUILD_OMP=OFF \
+  -DBUILD_SHARED_LIBS=ON -DPKG_PLUGIN=ON -DBUILD_MPI=ON -DBUILD_OMP=OFF \
   -DWITH_JPEG=OFF -DWITH_PNG=OFF -DWITH_GZIP=OFF -DWITH_FFMPEG=OFF -DWITH_CURL=OFF \
   -DBUILD_TOOLS=OFF -DBUILD_DOC=OFF -DLAMMPS_SIZES=smallbig -DDOWNLOAD_POTENTIALS=OFF \
   >"$dest/configure.log" 2>&1 || { tail -40 "$dest/configure.log" >&2; exit 1; }

@@ -53,7 +53,8 @@ group base region base
 group subtop intersect sub top
 group slbot intersect slider bot
 group subfree subtract sub base
-pair_style lj/smooth/linear 1.2
+pair_style lj/cut 1.2
+pair_modify shift yes
 pair_coeff * * 0.0 0.657
 pair_coeff 1 1 2.0 0.657
 pair_coeff 2 2 2.0 0.657
