@@ -70,7 +70,16 @@ message(STATUS "lmp_asph links ${_liblammps}")
 add_executable(lmp_asph src/ASPH-TRIBO/lmp_asph_main.cpp)
 target_link_libraries(lmp_asph PRIVATE asphtribo_objs ${_liblammps} MPI::MPI_CXX ${CMAKE_DL_LIBS})
 # an installed lmp_asph finds a liblammps outside the system's paths where it was linked
+# (explicitly for LAMMPS_LIBRARY: CMake's link-path RPATH leaves out directories inside
+# the source or build tree, where tools/install-and-test.sh builds the 2025 LAMMPS)
 set_target_properties(lmp_asph PROPERTIES INSTALL_RPATH_USE_LINK_PATH TRUE)
+if(LAMMPS_LIBRARY)
+  get_filename_component(_libdir "${LAMMPS_LIBRARY}" DIRECTORY)
+  get_filename_component(_libdir "${_libdir}" REALPATH)
+  if(NOT _libdir IN_LIST CMAKE_CXX_IMPLICIT_LINK_DIRECTORIES)
+    set_property(TARGET lmp_asph APPEND PROPERTY INSTALL_RPATH "${_libdir}")
+  endif()
+endif()
 
 # Python module: the package's .py files plus _config.py saying where the plugin is
 set(ASPHTRIBO_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE PATH
