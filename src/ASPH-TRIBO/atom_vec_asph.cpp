@@ -204,13 +204,11 @@ void AtomVecASPH::init()
   have_carrier = find_carrier(carrier_g, carrier_s);
   if (!have_carrier) return;
   for (int i = 0; i < atom->nlocal; ++i) {
-    bool unset = true, given = false;
-    for (int k = 0; k < asphtribo::layout::NG; ++k) {
-      unset = unset && gmat[i][k] == 0.0;
-      given = given || carrier_g[k][i] != 0.0;
-    }
-    if (!unset || !given) continue;
-    for (int k = 0; k < asphtribo::layout::NG; ++k) gmat[i][k] = carrier_g[k][i];
+    if (!asphtribo::layout::is_unset_G(gmat[i])) continue;
+    double g[asphtribo::layout::NG];
+    for (int k = 0; k < asphtribo::layout::NG; ++k) g[k] = carrier_g[k][i];
+    if (asphtribo::layout::is_unset_G(g)) continue;
+    for (int k = 0; k < asphtribo::layout::NG; ++k) gmat[i][k] = g[k];
     for (int k = 0; k < asphtribo::layout::NS; ++k) stress[i][k] = carrier_s[k][i];
   }
 }
