@@ -88,15 +88,16 @@ def run_lmp(script, np=1, exe=None, args=(), cwd=None, timeout=600, env=None):
     return p
 
 
-def run_python(code, np=1, cwd=None, timeout=600):
-    """Run Python code (text) with Debian's python3, optionally under mpirun."""
+def run_python(code, np=1, cwd=None, timeout=600, env=None):
+    """Run Python code (text) with Debian's python3, optionally under mpirun, with `env`
+    added to the environment."""
     cwd = cwd or tempfile.mkdtemp(prefix="asph-")
     path = os.path.join(cwd, "script.py")
     with open(path, "w") as f:
         # the child's extract_atom gives local rows too (_local_rows_extract_atom)
         f.write("import asph_testutil  # noqa: F401\n" + code)
     p = subprocess.run(mpi_prefix(np) + [PYTHON, path], cwd=cwd, capture_output=True,
-                       text=True, timeout=timeout, env=clean_env())
+                       text=True, timeout=timeout, env={**clean_env(), **(env or {})})
     p.out = p.stdout + p.stderr
     p.cwd = cwd
     return p

@@ -232,18 +232,21 @@ void PairASPH::compute(int eflag, int vflag)
   ks.jc = cl.jc.data();
   ks.jrule = cl.jrule.data();
   ks.cbox = cl.box.data();
-  ks.perm = cl.perm.data();
   ks.cutsq = cutsq;
   ks.nclocal = cl.nclocal;
   ks.nlocal = nlocal;
   ks.nlanes = pk::W;
 
-  // the virial per pair is needed only without fdotr or per atom; ev_tally is not
-  // thread-safe, so those (rare) calls run on one thread
-  const int need_tally = vflag_atom || cvflag_atom || (vflag_global && !vflag_fdotr);
-  const int nth = need_tally ? 1 : nthreads;
+  // the virial per pair is needed only without fdotr or per atom (pair asph keeps
+  // centroidstressflag = CENTROID_SAME, so the centroid virial is the per-atom one): the
+  // vector loop then also sums r (x) f into each atom, half per side, as ev_tally_xyz
+  const int need_virial = vflag_atom || (vflag_global && !vflag_fdotr);
+  const int nth = nthreads;
   const size_t stride = (size_t) cl.nclus * pk::NACC * pk::W;
   grow_thread_buffers(nth, stride);
+  const int nacc = need_virial ? pk::NACC : pk::AV;
+  // per-thread partial sums of the global virial (summed in thread order below)
+  std::vector<double> vpart(need_virial ? 6 * nth : 0, 0.0);
 
   // the owned clusters in chunks dealt out round-robin: a fixed assignment, so a run
   // with the same thread count repeats bit for bit (results differ from another thread
@@ -262,7 +265,9 @@ void PairASPH::compute(int eflag, int vflag)
     const int tid = 0;
 #endif
     double *acc = tbuf + (size_t) tid * tbuf_stride;
-    std::fill(acc, acc + stride, 0.0);
+    // only the accumulators this loop writes need zeros
+    for (int c = 0; c < cl.nclus; ++c)
+      std::fill(acc + pk::acc_at(c, 0, 0), acc + pk::acc_at(c, nacc, 0), 0.0);
     const int paper = par.visc == pp::VISC_PAPER;
 #if defined(_OPENMP)
 #pragma omp for schedule(static, 1) nowait
@@ -270,16 +275,7 @@ void PairASPH::compute(int eflag, int vflag)
     for (int c = 0; c < nchunk; ++c) {
       const int lo = c * chunk, hi = std::min(cl.nclocal, lo + chunk);
       pk::Counts cnt = {0.0, 0.0, 0.0};
-      if (need_tally) {    // per-pair virial: the same loop, baseline ISA, with ev_tally
-        if (newton_pair)
-          paper ? pk::cluster_loop<1, 1, true>(ks, lo, hi, acc, cnt, this)
-                : pk::cluster_loop<1, 0, true>(ks, lo, hi, acc, cnt, this);
-        else
-          paper ? pk::cluster_loop<0, 1, true>(ks, lo, hi, acc, cnt, this)
-                : pk::cluster_loop<0, 0, true>(ks, lo, hi, acc, cnt, this);
-      } else {
-        pk::run_cluster_loop(newton_pair, paper, ks, lo, hi, acc, cnt);
-      }
+      pk::run_cluster_loop(newton_pair, paper, need_virial, ks, lo, hi, acc, cnt);
       ncut += cnt.cut;
       nkernel += cnt.kernel;
       qvisc += cnt.visc;
@@ -298,10 +294,21 @@ void PairASPH::compute(int eflag, int vflag)
           drho[i] += b[pk::acc_at(c, pk::ADRHO, l)];
           du[i] += b[pk::acc_at(c, pk::ADU, l)];
           for (int k = 0; k < 9; ++k) L[i][k] += b[pk::acc_at(c, pk::AL + k, l)];
+          if (!need_virial) continue;
+          for (int k = 0; k < 6; ++k) {
+            const double v = b[pk::acc_at(c, pk::AV + k, l)];
+            if (vflag_atom) vatom[i][k] += v;
+            vpart[6 * tid + k] += v;
+          }
         }
       }
     }
   }
+  // the global virial without fdotr: every pair's share, owned and ghost atoms alike
+  // (ev_tally_xyz's newton rule is in the j-side weight of the loop)
+  if (need_virial && vflag_global && !vflag_fdotr)
+    for (int t = 0; t < nth; ++t)
+      for (int k = 0; k < 6; ++k) virial[k] += vpart[6 * t + k];
   visc_power_local = qvisc;
   npairs_cut = ncut;
   npairs_kernel = nkernel;

@@ -59,12 +59,6 @@ class PairASPH : public Pair {
   double visc_power() const { return visc_power_local; }
   // 1 if atom type t appears in a pair_coeff of this instance
   int has_type(int t) const { return typeflag ? typeflag[t] : 0; }
-  // ev_tally_xyz for the pair loop of pair_asph_kernel.h (one thread only)
-  void tally_xyz(int i, int j, int nlocal, int newton, double fx, double fy, double fz,
-                 double dx, double dy, double dz)
-  {
-    ev_tally_xyz(i, j, nlocal, newton, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
-  }
 
  protected:
   Params par;

@@ -180,24 +180,28 @@ namespace pairkernel {
 
   namespace {
 
-    using LoopFn = void (*)(int, int, const Setup &, int, int, double *, Counts &);
+    using LoopFn = void (*)(int, int, int, const Setup &, int, int, double *, Counts &);
 
     template <int NEWTON, int PAPER>
-    inline __attribute__((always_inline)) void loop_body(const Setup &s, int lo, int hi,
-                                                         double *acc, Counts &cnt)
+    inline __attribute__((always_inline)) void loop_body(int virial, const Setup &s, int lo,
+                                                         int hi, double *acc, Counts &cnt)
     {
-      NoTally *none = nullptr;
-      cluster_loop<NEWTON, PAPER, false>(s, lo, hi, acc, cnt, none);
+      if (virial)
+        cluster_loop<NEWTON, PAPER, true>(s, lo, hi, acc, cnt);
+      else
+        cluster_loop<NEWTON, PAPER, false>(s, lo, hi, acc, cnt);
     }
 
 #define ASPHTRIBO_LOOP_FN(NAME, ATTR)                                                   \
-  ATTR void NAME(int newton, int paper, const Setup &s, int lo, int hi, double *acc,     \
-                 Counts &cnt)                                                            \
+  ATTR void NAME(int newton, int paper, int virial, const Setup &s, int lo, int hi,      \
+                 double *acc, Counts &cnt)                                               \
   {                                                                                      \
     if (newton)                                                                          \
-      paper ? loop_body<1, 1>(s, lo, hi, acc, cnt) : loop_body<1, 0>(s, lo, hi, acc, cnt); \
+      paper ? loop_body<1, 1>(virial, s, lo, hi, acc, cnt)                               \
+            : loop_body<1, 0>(virial, s, lo, hi, acc, cnt);                              \
     else                                                                                 \
-      paper ? loop_body<0, 1>(s, lo, hi, acc, cnt) : loop_body<0, 0>(s, lo, hi, acc, cnt); \
+      paper ? loop_body<0, 1>(virial, s, lo, hi, acc, cnt)                               \
+            : loop_body<0, 0>(virial, s, lo, hi, acc, cnt);                              \
   }
 
     ASPHTRIBO_LOOP_FN(loop_base, )
@@ -228,10 +232,10 @@ namespace pairkernel {
 
   }    // namespace
 
-  void run_cluster_loop(int newton, int paper, const Setup &s, int lo, int hi, double *acc,
-                        Counts &cnt)
+  void run_cluster_loop(int newton, int paper, int virial, const Setup &s, int lo, int hi,
+                        double *acc, Counts &cnt)
   {
-    loop_fn(newton, paper, s, lo, hi, acc, cnt);
+    loop_fn(newton, paper, virial, s, lo, hi, acc, cnt);
   }
 
   const char *cluster_loop_isa() { return loop_name; }

@@ -47,9 +47,10 @@ namespace pairkernel {
   };
 
   // the vectorised loop (pair_asph_kernel.h) compiled for AVX-512, AVX2 + FMA and the
-  // baseline, picked by the CPU's features, or by $ASPHTRIBO_ISA = avx512|avx2|baseline
-  void run_cluster_loop(int newton, int paper, const Setup &s, int lo, int hi, double *acc,
-                        Counts &cnt);
+  // baseline, picked by the CPU's features, or by $ASPHTRIBO_ISA = avx512|avx2|baseline;
+  // virial: also the per-pair virial (accumulators AV)
+  void run_cluster_loop(int newton, int paper, int virial, const Setup &s, int lo, int hi,
+                        double *acc, Counts &cnt);
   const char *cluster_loop_isa();    // "avx512", "avx2" or "baseline"
 
 }    // namespace pairkernel

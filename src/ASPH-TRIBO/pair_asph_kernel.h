@@ -57,8 +57,9 @@ namespace pairkernel {
     GG = 26,      // 6, G^T G (Voigt): |G r|^2 = r.(G^T G r), grad from G^T G r
     NF = 32
   };
-  // per-atom accumulators
-  enum { AF = 0, ADRHO = 3, ADU = 4, AL = 5, NACC = 14 };
+  // per-atom accumulators; AV: the per-atom virial (6, Voigt xx yy zz xy xz yz, half of
+  // each pair's r f to each side, as ev_tally_xyz), written only by the loop with VIRIAL
+  enum { AF = 0, ADRHO = 3, ADU = 4, AL = 5, AV = 14, NACC = 20 };
 
   // field f of lane l of cluster c
   inline std::size_t at(int c, int f, int l) { return ((std::size_t) c * NF + f) * W + l; }
@@ -101,7 +102,6 @@ namespace pairkernel {
     const int *first, *jc;   // CSR: j clusters of local cluster A
     const unsigned char *jrule;    // per jc entry: 1 = test the ghost rule per lane
     const double *cbox;      // per cluster: bounding box of this step, lo xyz, hi xyz
-    const int *perm;         // lane -> atom index (-1: padding)
     double **cutsq;
     int nclocal;             // clusters [0, nclocal) hold owned atoms
     int nlocal;
@@ -115,16 +115,13 @@ namespace pairkernel {
     double visc;    // viscous heating rate sum_i m_i (du_i/dt)_Pi of these pairs (energy/time)
   };
 
-  struct NoTally {
-    void tally_xyz(int, int, int, int, double, double, double, double, double, double) {}
-  };
-
-  // local clusters [lo, hi); NEWTON = newton_pair, PAPER = visc paper; tally: the
-  // pair style (ev_tally_xyz per pair, one thread only) or nullptr
-  template <int NEWTON, int PAPER, bool TALLY, class Tally>
+  // local clusters [lo, hi); NEWTON = newton_pair, PAPER = visc paper; VIRIAL: also
+  // the per-pair virial (per-atom virial, or the global one without fdotr) into AV
+  template <int NEWTON, int PAPER, bool VIRIAL>
   inline __attribute__((always_inline)) void
-  cluster_loop(const Setup &s, int lo, int hi, double *__restrict acc, Counts &cnt, Tally *tally)
+  cluster_loop(const Setup &s, int lo, int hi, double *__restrict acc, Counts &cnt)
   {
+    constexpr int NA = VIRIAL ? NACC : AV;    // the accumulators this loop writes
     const double aW = s.alpha_W, ec2 = s.etacut2, eps2 = s.eps2;
     const double aPi = s.alpha_Pi, bPi = s.beta_Pi;
     // pair counts in integers: a conditional FP add "could trap" (-ftrapping-math), and
@@ -135,7 +132,6 @@ namespace pairkernel {
     // the lane count from memory (= W): with the constant, GCC unrolls the lane loop
     // completely before it would vectorise it (AVX2, SSE2)
     const int nl = s.nlanes;
-    alignas(64) double tf0[W], tf1[W], tf2[W], tr0[W], tr1[W], tr2[W], tm[W];
 
     for (int A = lo; A < hi; ++A) {
       const double *__restrict pa = s.cdata + (std::size_t) A * NF * W;
@@ -145,9 +141,9 @@ namespace pairkernel {
       // i-side sums of each atom of A, per lane: the atoms of A run over one j
       // cluster after the other, so each j block is read from memory once per A
       // (with the paper's kernel the j blocks of one atom do not fit in L2)
-      alignas(64) double ia[W][NACC][W];
+      alignas(64) double ia[W][NA][W];
       for (int a = 0; a < W; ++a)
-        for (int k = 0; k < NACC; ++k)
+        for (int k = 0; k < NA; ++k)
           for (int l = 0; l < W; ++l) ia[a][k][l] = 0.0;
 
       for (int q = qb; q < qe; ++q) {
@@ -170,7 +166,7 @@ namespace pairkernel {
           double Gi[9], sri[6];
           for (int k = 0; k < 9; ++k) Gi[k] = pa[(G + k) * W + a];
           for (int k = 0; k < 6; ++k) sri[k] = pa[(SR + k) * W + a];
-          double(&ib)[NACC][W] = ia[a];
+          double(&ib)[NA][W] = ia[a];
           // the self pair's upper triangle, compared in doubles: an int lane test
           // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
           const double lmin = self ? a + 0.5 : -1.0;
@@ -277,18 +273,18 @@ namespace pairkernel {
             ab[(AL + 4) * W + l] += c1 * gg1, ab[(AL + 5) * W + l] += c1 * gg2;
             ab[(AL + 6) * W + l] += c2 * gg0, ab[(AL + 7) * W + l] += c2 * gg1;
             ab[(AL + 8) * W + l] += c2 * gg2;
-            if constexpr (TALLY) {
-              tf0[l] = mm * Ag0, tf1[l] = mm * Ag1, tf2[l] = mm * Ag2;
-              tr0[l] = x0, tr1[l] = x1, tr2[l] = x2;
-              tm[l] = m ? 1.0 : 0.0;
+            if constexpr (VIRIAL) {
+              // r (x) f of the pair, f = m_i m_j Ag on i; half to each side (the i side
+              // times m_i below), the j side where this rank adds it (ev_tally_xyz)
+              const double v0 = x0 * Ag0, v1 = x1 * Ag1, v2 = x2 * Ag2, v3 = x0 * Ag1,
+                           v4 = x0 * Ag2, v5 = x1 * Ag2;
+              const double hi_ = 0.5 * mjm, hj = 0.5 * jw * mm;
+              ib[AV][l] += hi_ * v0, ib[AV + 1][l] += hi_ * v1, ib[AV + 2][l] += hi_ * v2;
+              ib[AV + 3][l] += hi_ * v3, ib[AV + 4][l] += hi_ * v4, ib[AV + 5][l] += hi_ * v5;
+              ab[AV * W + l] += hj * v0, ab[(AV + 1) * W + l] += hj * v1;
+              ab[(AV + 2) * W + l] += hj * v2, ab[(AV + 3) * W + l] += hj * v3;
+              ab[(AV + 4) * W + l] += hj * v4, ab[(AV + 5) * W + l] += hj * v5;
             }
-          }
-          if constexpr (TALLY) {
-            const int i = s.perm[A * W + a];
-            for (int l = 0; l < W; ++l)
-              if (tm[l] != 0.0)
-                tally->tally_xyz(i, s.perm[B * W + l], s.nlocal, NEWTON, tf0[l], tf1[l], tf2[l],
-                                 tr0[l], tr1[l], tr2[l]);
           }
         }
       }
@@ -297,10 +293,10 @@ namespace pairkernel {
       double *ai = acc + (std::size_t) A * NACC * W;
       for (int a = 0; a < na; ++a) {
         const double mi = pa[M * W + a];
-        for (int k = 0; k < NACC; ++k) {
+        for (int k = 0; k < NA; ++k) {
           double sum = 0.0;
           for (int l = 0; l < W; ++l) sum += ia[a][k][l];
-          ai[k * W + a] += (k < ADRHO ? mi : 1.0) * sum;
+          ai[k * W + a] += (k < ADRHO || k >= AV ? mi : 1.0) * sum;
         }
       }
     }
