@@ -184,23 +184,26 @@ timestep 1e-6
     raise ValueError(style)
 
 
-def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=(), isas=()):
+def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=(), isas=(), native_lmp=None):
     geo = (24, 24, 10) if quick else (40, 40, 10)
     cuts = (8.0,) if quick else (8.0, 16.0)
     pos, box = slab_positions(*geo)
-    # (label, plugin, ISA of pair asph's vector loop: None = the widest the CPU has)
-    styles = [("asph", plugin, None)] + [("asph{%s}" % i, plugin, i) for i in isas] \
-        + [("asph[%s]" % os.path.basename(p), p, None) for p in extra_plugins] \
-        + [("sph", None, None), ("ulsph", None, None)]
+    # (label, plugin, ISA of pair asph's vector loop: None = the widest the CPU has, lmp)
+    styles = [("asph", plugin, None, lmp)] + [("asph{%s}" % i, plugin, i, lmp) for i in isas] \
+        + [("asph[%s]" % os.path.basename(p), p, None, lmp) for p in extra_plugins] \
+        + [("sph", None, None, lmp)] \
+        + ([("sph(native)", None, None, native_lmp)] if native_lmp else []) \
+        + [("ulsph", None, None, lmp)]
+    ref = "sph(native)" if native_lmp else "sph"
     lanes = {}
     npairs = {c: count_pairs(pos, box, c) for c in cuts}
     best = {}
     for rep in range(reps):
         for cut in cuts:
-            for label, plug, isa in styles:
-                style = re.split(r"[\[{]", label)[0]
+            for label, plug, isa, exe in styles:
+                style = re.split(r"[\[{(]", label)[0]
                 name = "pair_%s_%g_%d" % (re.sub(r"\W", "", label), cut, rep)
-                text, rss, _ = run_lmp(lmp, pair_input(style, geo, cut, plug, PAIR_STEPS), work,
+                text, rss, _ = run_lmp(exe, pair_input(style, geo, cut, plug, PAIR_STEPS), work,
                                        name, isa=isa)
                 m = re.search(r"(\S+)% of the lanes evaluated hold a pair within the cutoff; "
                               r"vector loop: (\w+)", text)
@@ -220,22 +223,27 @@ def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=(), isas=()):
           % ((len(pos),) + geo))
     print("ns per pair within the cutoff (pairs counted with numpy over the periodic images);"
           " min over %d interleaved reps of %d steps\n" % (reps, PAIR_STEPS))
-    print("| pair style | cutoff um | pairs | s/step | ns/pair | / sph/idealgas | / smd/ulsph "
-          "| asph: vector loop, lanes used |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| pair style | cutoff um | pairs | s/step | ns/pair | / sph/idealgas | %s/ smd/ulsph "
+          "| asph: vector loop, lanes used |" % ("/ sph/idealgas -march=native | "
+                                                  if native_lmp else ""))
+    print("|---|---|---|---|---|---|---|---|" + ("---|" if native_lmp else ""))
     rows = {}
     for cut in cuts:
-        for label, _, _ in styles:
+        for label, _, _, _ in styles:
             t = best[(label, cut)]
             ns = t / npairs[cut] * 1e9
             rows[(label, cut)] = ns
-        for label, _, _ in styles:
+        for label, _, _, _ in styles:
             ns = rows[(label, cut)]
             ln = lanes.get((label, cut))
-            print("| %s | %g | %.4g | %.3f | %.2f | %.2f | %.2f | %s |" %
+            nat = "%.2f | " % (ns / rows[(ref, cut)]) if native_lmp else ""
+            print("| %s | %g | %.4g | %.3f | %.2f | %.2f | %s%.2f | %s |" %
                   (label, cut, npairs[cut], best[(label, cut)], ns,
-                   ns / rows[("sph", cut)], ns / rows[("ulsph", cut)],
+                   ns / rows[("sph", cut)], nat, ns / rows[("ulsph", cut)],
                    "%s, %.1f %%" % (ln[1], ln[0]) if ln else ""))
+    if native_lmp:
+        print("\n(sph(native): sph/idealgas in the reference LAMMPS built with -O3 "
+              "-march=native, bench/build-reference-lammps.sh BUILD native)")
     print("\n(asph{ISA}: the same plugin with ASPHTRIBO_ISA=ISA, the loop compiled for that "
           "instruction set; lanes used: the share of the vector lanes evaluated that hold a "
           "pair within the cutoff, from the pair's log)")
@@ -343,6 +351,11 @@ def main():
     ap.add_argument("--isa", default="avx2,baseline",
                     help="extra pair-cost rows of asph with its vector loop for these "
                     "instruction sets (comma list of avx2, baseline; '' for none)")
+    ap.add_argument("--native", action="store_true",
+                    help="also time sph/idealgas in a reference LAMMPS built with -O3 "
+                    "-march=native (bench/build-reference-lammps.sh BUILD native, cached) "
+                    "and print the ratios to it")
+    ap.add_argument("--native-lmp", help="that -march=native lmp (implies --native)")
     a = ap.parse_args()
     build = os.path.abspath(a.build)
     plugin = os.path.join(build, "asphtriboplugin.so")
@@ -350,6 +363,11 @@ def main():
         sys.exit("no %s: build the package first" % plugin)
     lmp = a.lmp or subprocess.run(["sh", os.path.join(HERE, "build-reference-lammps.sh"), build],
                                   check=True, capture_output=True, text=True).stdout.split()[-1]
+    native = a.native_lmp
+    if a.native and not native:
+        native = subprocess.run(["sh", os.path.join(HERE, "build-reference-lammps.sh"), build,
+                                 "native"], check=True, capture_output=True,
+                                text=True).stdout.split()[-1]
     work = a.out or tempfile.mkdtemp(prefix="asph-bench-")
     os.makedirs(work, exist_ok=True)
     reps = a.reps or (1 if a.quick else 2)
@@ -360,7 +378,7 @@ def main():
           ("quick" if a.quick else "full", lmp, plugin, work, os.cpu_count(), *load))
     if "pair" not in skip:
         bench_pair(lmp, plugin, work, a.quick, reps, a.compare_plugin,
-                   [i for i in a.isa.split(",") if i])
+                   [i for i in a.isa.split(",") if i], native)
     if "paper" not in skip:
         bench_paper(lmp, plugin, work, a.quick, reps)
     print("\nload average at end: %.2f %.2f %.2f" % os.getloadavg())

@@ -124,9 +124,11 @@ namespace pairkernel {
     constexpr int NA = VIRIAL ? NACC : AV;    // the accumulators this loop writes
     const double aW = s.alpha_W, ec2 = s.etacut2, eps2 = s.eps2;
     const double aPi = s.alpha_Pi, bPi = s.beta_Pi;
-    // pair counts in integers: a conditional FP add "could trap" (-ftrapping-math), and
-    // GCC will not if-convert it without AVX-512's masked adds
-    long long ncut = 0, nkernel = 0;
+    // pair counts as doubles (exact: integers far below 2^53), as unconditional adds of
+    // a selected 0/1/2, which the file's -fno-trapping-math lets GCC if-convert; 64-bit
+    // integer counts would need a 64-bit integer select, which SSE2 lacks, so the
+    // baseline loop would not be vectorised
+    double ncut = 0.0, nkernel = 0.0;
     // viscous heating: an unconditional FP sum (masked lanes add exact zeros: gg = 0)
     double qvisc = 0.0;
     // the lane count from memory (= W): with the constant, GCC unrolls the lane loop
@@ -153,7 +155,7 @@ namespace pairkernel {
         const double cs = cutsqa[s.ctype[B]];
         const bool self = B == A, ghost = B >= s.nclocal;
         const bool rule = NEWTON && s.jrule[q];    // the per-lane rule for ghosts
-        const long long wcount = (NEWTON || !ghost) ? 2 : 1;
+        const double wcount = (NEWTON || !ghost) ? 2.0 : 1.0;
 
         for (int a = 0; a < na; ++a) {
           const double xi0 = pa[X * W + a], xi1 = pa[(X + 1) * W + a], xi2 = pa[(X + 2) * W + a];
@@ -202,8 +204,8 @@ namespace pairkernel {
             const double mj2 = mj[4 * W + l] * x0 + mj[5 * W + l] * x1 + mj[2 * W + l] * x2;
             const double e2j = x0 * mj0 + x1 * mj1 + x2 * mj2;
             const bool ini = m & (e2i <= ec2), inj = m & (e2j <= ec2);    // ordered: SSE2 has no vector "unordered >="
-            ncut += m ? wcount : 0;
-            nkernel += (ini | inj) ? wcount : 0;
+            ncut += m ? wcount : 0.0;
+            nkernel += (ini | inj) ? wcount : 0.0;
             // gradW = -4 alpha W |eta|^2 G^T G r on each side (kernel_side of asph_math.h)
             const double ei = -4.0 * aW * wni * math::exp_nonpos(-aW * e2i * e2i) * e2i;
             const double ej =
@@ -300,8 +302,8 @@ namespace pairkernel {
         }
       }
     }
-    cnt.cut += (double) ncut;
-    cnt.kernel += (double) nkernel;
+    cnt.cut += ncut;
+    cnt.kernel += nkernel;
     cnt.visc += qvisc;
   }
 

@@ -21,9 +21,21 @@ include(GoogleTest)
 
 get_filename_component(ASPHTRIBO_MATH_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../../src/ASPH-TRIBO ABSOLUTE)
 
-add_executable(test_asph_math test_kernel.cpp test_tensor.cpp test_vexp.cpp)
+# the pair loop and its cluster list are LAMMPS-free too (test_cluster_loop.cpp); the
+# loop's file needs the package's -fno-trapping-math (pair_asph_cluster.cpp, CMakeLists.txt)
+set(_loop_src ${ASPHTRIBO_MATH_INCLUDE}/pair_asph_cluster.cpp)
+add_executable(test_asph_math test_kernel.cpp test_tensor.cpp test_vexp.cpp
+               test_cluster_loop.cpp ${_loop_src})
+set_source_files_properties(${_loop_src} TARGET_DIRECTORY test_asph_math
+                            PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(test_asph_math PRIVATE ${ASPHTRIBO_MATH_INCLUDE})
 target_link_libraries(test_asph_math PRIVATE Eigen3::Eigen GTest::gtest_main)
 target_compile_features(test_asph_math PRIVATE cxx_std_17)
 target_compile_options(test_asph_math PRIVATE -Wall -Wextra -fopenmp-simd)
 gtest_discover_tests(test_asph_math TEST_PREFIX "math." DISCOVERY_TIMEOUT 60)
+# the loop test again with each narrower ISA's loop (a CPU without one falls back)
+foreach(_isa avx2 baseline)
+  add_test(NAME math.ClusterLoop.${_isa}
+           COMMAND test_asph_math --gtest_filter=ClusterLoop.*)
+  set_tests_properties(math.ClusterLoop.${_isa} PROPERTIES ENVIRONMENT "ASPHTRIBO_ISA=${_isa}")
+endforeach()
