@@ -261,7 +261,7 @@ def paper_data(work, quick):
     return base
 
 
-def paper_input(plugin, base, steps, cut=17.2):
+def paper_input(plugin, base, steps, cut=17.2, virial=False):
     pot = os.path.join(SRC, "potentials", "SiO2_alpha.asph")
     return f"""plugin load {plugin}
 units micro
@@ -280,9 +280,14 @@ pair_coeff 1*3 1*3 asph {cut}
 pair_coeff 4*5 4*5 asph {cut}
 fix int mobile asph cfl 0.3
 velocity slider set 50 0 0
-thermo_style custom step dt time
+""" + ("""# the per-pair virial path of pair asph: the per-atom virial on every step
+compute sa all stress/atom NULL virial
+compute ss all reduce sum c_sa[1]
+thermo_style custom step dt time c_ss
+thermo 1
+""" if virial else f"""thermo_style custom step dt time
 thermo {steps}
-run {steps}
+""") + f"""run {steps}
 # one more step with a forced re-neighbouring, for the cost of pair asph's cluster list
 neigh_modify every 1 delay 0 check no
 run 1
@@ -294,34 +299,41 @@ def bench_paper(lmp, plugin, work, quick, reps):
     steps = 3 if quick else 2
     reps = reps if quick else 1    # the paper-size runs are long
     natoms = int(re.search(r"(\d+) atoms", open(base + ".data").read(2000)).group(1))
-    cases = [("1 rank, 1 thread", 1, 1), ("2 ranks", 2, 1), ("2 threads", 1, 2)]
+    # (label, ranks, threads, per-atom virial, the case its speed-up is relative to)
+    one_l, vir_l = "1 rank, 1 thread", "1 rank, 1 thread, per-atom virial"
+    cases = [(one_l, 1, 1, False, one_l), ("2 ranks", 2, 1, False, one_l),
+             ("2 threads", 1, 2, False, one_l), (vir_l, 1, 1, True, vir_l),
+             ("2 threads, per-atom virial", 1, 2, True, vir_l)]
     res = {}
     for rep in range(reps):
-        for label, np_, th in cases:
-            text, rss, wall = run_lmp(lmp, paper_input(plugin, base, steps), work,
-                                      "paper_%d_%d_%d" % (np_, th, rep), np_=np_, threads=th)
+        for label, np_, th, vir, _ in cases:
+            text, rss, wall = run_lmp(lmp, paper_input(plugin, base, steps, virial=vir), work,
+                                      "paper_%d_%d_%d_%d" % (np_, th, vir, rep), np_=np_,
+                                      threads=th)
             first, second = text.split("Loop time of", 2)[1:3]
             first = "Loop time of" + first
             loop, n = loop_time(first)
-            dt = float(re.findall(r"^\s*%d\s+(\S+)\s+\S+\s*$" % n, text, re.M)[0])
+            dt = float(re.findall(r"^\s*%d\s+(\S+)\s+\S+(\s+\S+)?\s*$" % n, text, re.M)[0][0])
             loop2, _ = loop_time("Loop time of" + second)
             r = dict(step=loop / n, pair=timing(first, "Pair") / n,
                      neigh=max(0.0, loop2 - loop / n), comm=timing(first, "Comm") / n,
                      mem=rank_memory(text), rss=rss, dt=dt, cpu=run_lmp.cpu, wall=wall)
             if label not in res or r["step"] < res[label]["step"]:
                 res[label] = r
-    one = res["1 rank, 1 thread"]
+    one = res[one_l]
     print("\n## %s smooth system: %d particles, G = (0.2, 0.2, 0.05), cutoff 17.2 um, "
           "%d steps, min over %d interleaved reps" %
           ("Quick (small)" if quick else "Paper-size", natoms, steps, reps))
     print("\n| case | s/step | pair s/step | one re-neighbouring s | comm s/step | "
           "rank memory MiB | max RSS MiB | speed-up | CPU s (whole run) | CPU 1 / CPU N |")
     print("|---|---|---|---|---|---|---|---|---|---|")
-    for label, _, _ in cases:
-        r = res[label]
+    for label, _, _, _, ref in cases:
+        r, o = res[label], res[ref]
         print("| %s | %.3f | %.3f | %.3f | %.3f | %.0f | %.0f | %.2f | %.1f | %.2f |" %
               (label, r["step"], r["pair"], r["neigh"], r["comm"], r["mem"], r["rss"],
-               one["step"] / r["step"], r["cpu"], one["cpu"] / r["cpu"]))
+               o["step"] / r["step"], r["cpu"], o["cpu"] / r["cpu"]))
+    print("\n(speed-up: against the 1-rank, 1-thread case of the same path; the per-atom "
+          "virial cases tally r f pair by pair in the vector loop, on every thread)")
     print("\n(one re-neighbouring: the step with a forced rebuild minus a plain step: LAMMPS' "
           "binning and exchange and pair asph's cluster list; pair asph requests no LAMMPS "
           "neighbour list, and the cross pairs are 'none', so LAMMPS builds none.)")
