@@ -189,7 +189,8 @@ def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=(), isas=(), native
     cuts = (8.0,) if quick else (8.0, 16.0)
     pos, box = slab_positions(*geo)
     # (label, plugin, ISA of pair asph's vector loop: None = the widest the CPU has, lmp)
-    styles = [("asph", plugin, None, lmp)] + [("asph{%s}" % i, plugin, i, lmp) for i in isas] \
+    # asph{ISA} / asph{ISA,mixed}: the loop for that ISA, in double or mixed precision
+    styles = [("asph", plugin, None, lmp)] + [("asph{%s}" % i.lstrip(","), plugin, i, lmp) for i in isas] \
         + [("asph[%s]" % os.path.basename(p), p, None, lmp) for p in extra_plugins] \
         + [("sph", None, None, lmp)] \
         + ([("sph(native)", None, None, native_lmp)] if native_lmp else []) \
@@ -203,8 +204,11 @@ def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=(), isas=(), native
             for label, plug, isa, exe in styles:
                 style = re.split(r"[\[{(]", label)[0]
                 name = "pair_%s_%g_%d" % (re.sub(r"\W", "", label), cut, rep)
-                text, rss, _ = run_lmp(exe, pair_input(style, geo, cut, plug, PAIR_STEPS), work,
-                                       name, isa=isa)
+                isa_, _, prec = (isa or "").partition(",")
+                inp = pair_input(style, geo, cut, plug, PAIR_STEPS)
+                if prec:
+                    inp = inp.replace("pair_style asph ", "pair_style asph precision %s " % prec)
+                text, rss, _ = run_lmp(exe, inp, work, name, isa=isa_ or None)
                 m = re.search(r"(\S+)% of the lanes evaluated hold a pair within the cutoff; "
                               r"vector loop: (\w+)", text)
                 if m:
@@ -294,7 +298,8 @@ run 1
 """
 
 
-def bench_paper(lmp, plugin, work, quick, reps):
+def bench_paper(lmp, plugin, work, quick, reps, extra=()):
+    """extra: (ISA or None, precision) of more 2-rank cases"""
     base = paper_data(work, quick)
     steps = 3 if quick else 2
     reps = reps if quick else 1    # the paper-size runs are long
@@ -304,12 +309,22 @@ def bench_paper(lmp, plugin, work, quick, reps):
     cases = [(one_l, 1, 1, False, one_l), ("2 ranks", 2, 1, False, one_l),
              ("2 threads", 1, 2, False, one_l), (vir_l, 1, 1, True, vir_l),
              ("2 threads, per-atom virial", 1, 2, True, vir_l)]
+    # (label: the ISA of the loop and the precision, after "|")
+    cases += [("2 ranks, %s|%s" % (i or "widest", p), 2, 1, False, "2 ranks")
+              for i, p in extra]
     res = {}
     for rep in range(reps):
         for label, np_, th, vir, _ in cases:
-            text, rss, wall = run_lmp(lmp, paper_input(plugin, base, steps, virial=vir), work,
-                                      "paper_%d_%d_%d_%d" % (np_, th, vir, rep), np_=np_,
-                                      threads=th)
+            isa, prec = None, ""
+            if "|" in label:
+                isa, _, prec = label.split(", ", 1)[1].partition("|")
+                isa = None if isa == "widest" else isa
+            inp = paper_input(plugin, base, steps, virial=vir)
+            if prec and prec != "double":
+                inp = inp.replace("pair_style hybrid asph ", "pair_style hybrid asph precision "
+                                  "%s " % prec)
+            text, rss, wall = run_lmp(lmp, inp, work, "paper_%d_%d_%d_%s_%d" % (
+                np_, th, vir, re.sub(r"\W", "", label), rep), np_=np_, threads=th, isa=isa)
             first, second = text.split("Loop time of", 2)[1:3]
             first = "Loop time of" + first
             loop, n = loop_time(first)
@@ -346,6 +361,9 @@ def bench_paper(lmp, plugin, work, quick, reps):
           "projected %.1f h on 1 core, %.1f h on 2 ranks (at the rates above)" %
           (one["dt"], nsteps, nsteps * one["step"] / 3600,
            nsteps * res["2 ranks"]["step"] / 3600))
+    for label, np_, _, _, _ in cases:
+        if "|" in label:
+            print("  %s: %.1f h" % (label, nsteps * res[label]["step"] / 3600))
     return res
 
 
@@ -362,7 +380,12 @@ def main():
     ap.add_argument("--out", help="work directory (default: a new one under /tmp)")
     ap.add_argument("--isa", default="avx2,baseline",
                     help="extra pair-cost rows of asph with its vector loop for these "
-                    "instruction sets (comma list of avx2, baseline; '' for none)")
+                    "instruction sets (comma list of avx512, avx2, baseline; '' for none)")
+    ap.add_argument("--paper-isa", action="store_true",
+                    help="the paper-size system on 2 ranks with each --isa loop too")
+    ap.add_argument("--mixed", action="store_true",
+                    help="also the rows of pair asph with precision mixed, for the widest "
+                    "ISA and each of --isa")
     ap.add_argument("--native", action="store_true",
                     help="also time sph/idealgas in a reference LAMMPS built with -O3 "
                     "-march=native (bench/build-reference-lammps.sh BUILD native, cached) "
@@ -389,10 +412,15 @@ def main():
           "cores: %d, load average at start: %.2f %.2f %.2f" %
           ("quick" if a.quick else "full", lmp, plugin, work, os.cpu_count(), *load))
     if "pair" not in skip:
-        bench_pair(lmp, plugin, work, a.quick, reps, a.compare_plugin,
-                   [i for i in a.isa.split(",") if i], native)
+        isas = [i for i in a.isa.split(",") if i]
+        if a.mixed:
+            isas += [",mixed"] + [i + ",mixed" for i in isas]
+        bench_pair(lmp, plugin, work, a.quick, reps, a.compare_plugin, isas, native)
     if "paper" not in skip:
-        bench_paper(lmp, plugin, work, a.quick, reps)
+        extra = [(i, "double") for i in a.isa.split(",") if i] if a.paper_isa else []
+        if a.mixed:
+            extra = [(None, "mixed")] + extra + [(i, "mixed") for i, _ in extra]
+        bench_paper(lmp, plugin, work, a.quick, reps, extra)
     print("\nload average at end: %.2f %.2f %.2f" % os.getloadavg())
 
 

@@ -10,6 +10,10 @@
    Inputs below -708 are clamped to -708 (exp(-708) = 3.3e-308, the kernel is then
    long since zero); inputs above 0 are not supported (the kernel never needs them).
    Accuracy (unittest/math/test_vexp.cpp): within 2.5 ulp of std::exp on [-708, 0].
+
+   The float version (pair_style asph precision mixed) is the same construction:
+   degree 7 (remainder < 6e-9 relative), magic 1.5 * 2^23, exponent bias 127, inputs
+   clamped to -87; within 2 float ulp of the correctly rounded exp on [-87, 0].
 ------------------------------------------------------------------------- */
 
 #ifndef ASPHTRIBO_VEXP_H
@@ -54,6 +58,34 @@ namespace math {
     double s;
     std::memcpy(&s, &bits, sizeof s);
     return p * s;
+  }
+
+  inline float exp_nonpos(float x)
+  {
+    constexpr float LOG2E = 1.44269504f;
+    constexpr float LN2_HI = 0.693145752f;    // 0x3f317200: k LN2_HI exact for |k| < 2^8
+    constexpr float LN2_LO = 1.42860677e-06f;
+    constexpr float MAGIC = 12582912.0f;      // 1.5 * 2^23
+    x = x < -87.0f ? -87.0f : x;
+    const float kd = (x * LOG2E + MAGIC) - MAGIC;
+    const float r = (x - kd * LN2_HI) - kd * LN2_LO;
+    // Horner, 1/n! for n = 7 ... 0
+    float p = 1.98412698e-04f;
+    p = p * r + 1.38888889e-03f;
+    p = p * r + 8.33333333e-03f;
+    p = p * r + 4.16666667e-02f;
+    p = p * r + 1.66666667e-01f;
+    p = p * r + 0.5f;
+    p = p * r + 1.0f;
+    p = p * r + 1.0f;
+    // 2^kd: kd + 127 in [1, 127] in the low bits of m, << 23 into the exponent field
+    const float m = kd + (MAGIC + 127.0f);
+    std::uint32_t bits;
+    std::memcpy(&bits, &m, sizeof bits);
+    bits <<= 23;
+    float sc;
+    std::memcpy(&sc, &bits, sizeof sc);
+    return p * sc;
   }
 
 }    // namespace math

@@ -61,7 +61,8 @@ PairASPH::PairASPH(LAMMPS *lmp) : Pair(lmp)
   clist_ncalls = -1;
   clist_nlocal = clist_nall = -1;
   cdata = tbuf = nullptr;
-  cdata_size = tbuf_stride = 0;
+  cdataf = nullptr;
+  cdata_size = tbuf_stride = cdataf_size = 0;
   tbuf_threads = 0;
 #if defined(_OPENMP)
   // threads only on request: with one MPI rank per core the default would oversubscribe
@@ -86,6 +87,7 @@ PairASPH::~PairASPH()
   memory->destroy(detG);
   memory->destroy(csound);
   memory->sfree(cdata);
+  memory->sfree(cdataf);
   memory->sfree(tbuf);
   delete clist;
 }
@@ -197,21 +199,33 @@ void PairASPH::compute(int eflag, int vflag)
     csound[i] = am::eos_sound_speed(par.h_cr, rho[i], p);
     pm::stress_over_rho2_sym6(p, smat[i], rho[i], sr[i]);
   }
-  // the cluster blocks of the pair loop (pair_asph_kernel.h)
+  // the cluster blocks of the pair loop (pair_asph_kernel.h), in float too for mixed
+  const int mixed = par.precision == pp::PRECISION_MIXED;
+  const size_t nblk = (size_t) cl.nclus * pk::NF * pk::W;
+  if (mixed && nblk > cdataf_size) {
+    memory->sfree(cdataf);
+    cdataf_size = nblk + nblk / 8;
+    cdataf = (float *) memory->smalloc((bigint) cdataf_size * sizeof(float), "pair:asph:cdataf");
+  }
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(static) num_threads(nthreads)
 #endif
   for (int c = 0; c < cl.nclus; ++c) {
     double *blk = cdata + (size_t) c * pk::NF * pk::W;
+    float *blkf = mixed ? cdataf + (size_t) c * pk::NF * pk::W : nullptr;
     double *bx = clist->box.data() + (size_t) 6 * c;
     for (int l = 0; l < pk::W; ++l) {
       const int i = cl.perm[(size_t) c * pk::W + l];
       if (i < 0) {
         pk::pack_pad(blk, l);
+        if (mixed) pk::pack_pad(blkf, l);
         continue;
       }
       pk::pack_atom(blk, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i],
                     rho[i], mass[type[i]]);
+      if (mixed)
+        pk::pack_atom(blkf, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i],
+                      rho[i], mass[type[i]]);
       for (int a = 0; a < 3; ++a) {
         bx[a] = l ? std::min(bx[a], x[i][a]) : x[i][a];
         bx[3 + a] = l ? std::max(bx[3 + a], x[i][a]) : x[i][a];
@@ -226,6 +240,7 @@ void PairASPH::compute(int eflag, int vflag)
   ks.beta_Pi = par.beta_Pi;
   ks.eps2 = par.eps * par.eps;
   ks.cdata = cdata;
+  ks.cdataf = cdataf;
   ks.ctype = cl.ctype.data();
   ks.nvalid = cl.nvalid.data();
   ks.first = cl.first.data();
@@ -275,7 +290,7 @@ void PairASPH::compute(int eflag, int vflag)
     for (int c = 0; c < nchunk; ++c) {
       const int lo = c * chunk, hi = std::min(cl.nclocal, lo + chunk);
       pk::Counts cnt = {0.0, 0.0, 0.0};
-      pk::run_cluster_loop(newton_pair, paper, need_virial, ks, lo, hi, acc, cnt);
+      pk::run_cluster_loop(newton_pair, paper, need_virial, mixed, ks, lo, hi, acc, cnt);
       ncut += cnt.cut;
       nkernel += cnt.kernel;
       qvisc += cnt.visc;
@@ -391,9 +406,10 @@ void PairASPH::report(const double *semi_axis)
                  smax, par.eta_cut, all[0] / n, all[1] / n);
   utils::logmesg(lmp,
                  "pair_style asph: {:.0f} cluster pairs of {} atoms, {:.1f}% of the lanes "
-                 "evaluated hold a pair within the cutoff; vector loop: {}\n",
+                 "evaluated hold a pair within the cutoff; vector loop: {}, precision {}\n",
                  all[4], pk::W, all[3] > 0.0 ? 100.0 * 0.5 * all[0] / all[3] : 0.0,
-                 pk::cluster_loop_isa());
+                 pk::cluster_loop_isa(par.precision == pp::PRECISION_MIXED),
+                 par.precision == pp::PRECISION_MIXED ? "mixed" : "double");
   for (int i = 1; i <= ntypes; ++i)
     for (int j = i; j <= ntypes; ++j) {
       if (!setflag[i][j]) continue;
@@ -414,14 +430,18 @@ void PairASPH::report(const double *semi_axis)
 void PairASPH::settings(int narg, char **arg)
 {
   par = pp::DEFAULTS;
+  // $ASPHTRIBO_PRECISION = mixed: the default of keyword precision (to run the tests and
+  // benchmarks in mixed precision, as $ASPHTRIBO_ISA picks the loop); the keyword wins
+  const char *prec_env = getenv("ASPHTRIBO_PRECISION");
+  if (prec_env && strcmp(prec_env, "mixed") == 0) par.precision = pp::PRECISION_MIXED;
   int seen[pp::NPARAM] = {0};
   int nfile = 0;
   for (int i = 0; i < narg; i += 2) {
     const std::string key = arg[i];
-    if (key != "file" && key != "visc" && pp::param_index(key) < 0)
+    if (key != "file" && key != "visc" && key != "precision" && pp::param_index(key) < 0)
       error->all(FLERR,
                  "pair_style asph: unknown keyword '{}' (known: alpha_W h_cr alpha_Pi beta_Pi "
-                 "eps shear eta_cut visc file)",
+                 "eps shear eta_cut visc precision file)",
                  key);
     if (i + 1 >= narg) error->all(FLERR, "pair_style asph: keyword {} needs a value", key);
     if (key == "file") {
@@ -438,6 +458,14 @@ void PairASPH::settings(int narg, char **arg)
         par.visc = pp::VISC_PAPER;
       else
         error->all(FLERR, "pair_style asph: visc = '{}' must be dissipative or paper", form);
+    } else if (strcmp(arg[i], "precision") == 0) {
+      const std::string form = arg[i + 1];
+      if (form == "double")
+        par.precision = pp::PRECISION_DOUBLE;
+      else if (form == "mixed")
+        par.precision = pp::PRECISION_MIXED;
+      else
+        error->all(FLERR, "pair_style asph: precision = '{}' must be double or mixed", form);
     } else if (strcmp(arg[i], "file") != 0) {
       set_param(arg[i], arg[i + 1], "pair_style asph");
     }
@@ -591,6 +619,8 @@ void PairASPH::read_restart_settings(FILE *fp)
 {
   if (comm->me == 0) utils::sfread(FLERR, &par, sizeof(Params), 1, fp, nullptr, error);
   MPI_Bcast(&par, sizeof(Params), MPI_BYTE, 0, world);
+  // files written before the keyword hold padding there (zeros): double
+  if (par.precision != pp::PRECISION_MIXED) par.precision = pp::PRECISION_DOUBLE;
 }
 
 void PairASPH::write_restart(FILE *fp)
@@ -657,6 +687,7 @@ double PairASPH::memory_usage()
 {
   return (double) nmax * (9 + 6 + 9 + 6 + 2) * sizeof(double) +
       (double) (cdata_size + tbuf_threads * tbuf_stride) * sizeof(double) +
+      (double) cdataf_size * sizeof(float) +
       (double) (clist->perm.size() + clist->jc.size() + clist->first.size() +
                 2 * clist->ctype.size()) * sizeof(int);
 }

@@ -79,6 +79,8 @@ class PairASPH : public Pair {
   int clist_nlocal, clist_nall;
   double *cdata;              // cluster blocks, NF x W doubles each
   size_t cdata_size;
+  float *cdataf;              // the same in float, for precision mixed
+  size_t cdataf_size;
   double *tbuf;               // per-thread accumulators, nthreads x tbuf_stride
   size_t tbuf_stride;
   int tbuf_threads;

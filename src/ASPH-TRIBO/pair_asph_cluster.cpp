@@ -182,63 +182,75 @@ namespace pairkernel {
 
     using LoopFn = void (*)(int, int, int, const Setup &, int, int, double *, Counts &);
 
-    template <int NEWTON, int PAPER>
+    template <int NEWTON, int PAPER, typename T>
     inline __attribute__((always_inline)) void loop_body(int virial, const Setup &s, int lo,
                                                          int hi, double *acc, Counts &cnt)
     {
       if (virial)
-        cluster_loop<NEWTON, PAPER, true>(s, lo, hi, acc, cnt);
+        cluster_loop<NEWTON, PAPER, true, T>(s, lo, hi, acc, cnt);
       else
-        cluster_loop<NEWTON, PAPER, false>(s, lo, hi, acc, cnt);
+        cluster_loop<NEWTON, PAPER, false, T>(s, lo, hi, acc, cnt);
     }
 
-#define ASPHTRIBO_LOOP_FN(NAME, ATTR)                                                   \
+    // T: double, or float for precision mixed (each its own function, so that each can
+    // have its own target options)
+#define ASPHTRIBO_LOOP_FN(NAME, ATTR, T)                                                \
   ATTR void NAME(int newton, int paper, int virial, const Setup &s, int lo, int hi,      \
                  double *acc, Counts &cnt)                                               \
   {                                                                                      \
     if (newton)                                                                          \
-      paper ? loop_body<1, 1>(virial, s, lo, hi, acc, cnt)                               \
-            : loop_body<1, 0>(virial, s, lo, hi, acc, cnt);                              \
+      paper ? loop_body<1, 1, T>(virial, s, lo, hi, acc, cnt)                            \
+            : loop_body<1, 0, T>(virial, s, lo, hi, acc, cnt);                           \
     else                                                                                 \
-      paper ? loop_body<0, 1>(virial, s, lo, hi, acc, cnt)                               \
-            : loop_body<0, 0>(virial, s, lo, hi, acc, cnt);                              \
+      paper ? loop_body<0, 1, T>(virial, s, lo, hi, acc, cnt)                            \
+            : loop_body<0, 0, T>(virial, s, lo, hi, acc, cnt);                           \
   }
 
-    ASPHTRIBO_LOOP_FN(loop_base, )
+    ASPHTRIBO_LOOP_FN(loop_base, , double)
+    ASPHTRIBO_LOOP_FN(loop_base_mixed, , float)
 #if defined(__x86_64__) && defined(__GNUC__)
 #define ASPHTRIBO_HAVE_X86_CLONES 1
-    ASPHTRIBO_LOOP_FN(loop_avx2, __attribute__((target("avx2,fma"))))
-    ASPHTRIBO_LOOP_FN(loop_avx512, __attribute__((target("avx512f,avx2,fma"))))
+    ASPHTRIBO_LOOP_FN(loop_avx2, __attribute__((target("avx2,fma"))), double)
+    ASPHTRIBO_LOOP_FN(loop_avx2_mixed, __attribute__((target("avx2,fma"))), float)
+    ASPHTRIBO_LOOP_FN(loop_avx512, __attribute__((target("avx512f,avx2,fma"))), double)
+    // no AVX-512 float loop: 8 float lanes are one ymm, and compiled for AVX-512 (with
+    // prefer-vector-width=256, or GCC picks 16 lanes for the 8-lane loop and runs it all
+    // in the epilogue) it ran 1.4x slower than the AVX2 one on the development machine
+    // (doc/performance.md); an AVX-512 CPU runs precision mixed with the AVX2 loop
 #endif
+
+    struct Loops {
+      const char *name, *mixed_name;
+      LoopFn dbl, mixed;
+    };
 
     // the widest the CPU has, or the one named by $ASPHTRIBO_ISA (avx512, avx2,
     // baseline; for tests and benchmarks) if the CPU has it
-    LoopFn pick_loop(const char **name)
+    Loops pick_loop()
     {
       const char *want = getenv("ASPHTRIBO_ISA");
       auto allowed = [want](const char *isa) { return !want || !*want || !strcmp(want, isa); };
 #if defined(ASPHTRIBO_HAVE_X86_CLONES)
       __builtin_cpu_init();
       if (allowed("avx512") && __builtin_cpu_supports("avx512f"))
-        return *name = "avx512", loop_avx512;
+        return {"avx512", "avx2", loop_avx512, loop_avx2_mixed};
       if (allowed("avx2") && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-        return *name = "avx2", loop_avx2;
+        return {"avx2", "avx2", loop_avx2, loop_avx2_mixed};
 #endif
-      return *name = "baseline", loop_base;
+      return {"baseline", "baseline", loop_base, loop_base_mixed};
     }
 
-    const char *loop_name = nullptr;
-    const LoopFn loop_fn = pick_loop(&loop_name);
+    const Loops loops = pick_loop();
 
   }    // namespace
 
-  void run_cluster_loop(int newton, int paper, int virial, const Setup &s, int lo, int hi,
-                        double *acc, Counts &cnt)
+  void run_cluster_loop(int newton, int paper, int virial, int mixed, const Setup &s, int lo,
+                        int hi, double *acc, Counts &cnt)
   {
-    loop_fn(newton, paper, virial, s, lo, hi, acc, cnt);
+    (mixed ? loops.mixed : loops.dbl)(newton, paper, virial, s, lo, hi, acc, cnt);
   }
 
-  const char *cluster_loop_isa() { return loop_name; }
+  const char *cluster_loop_isa(int mixed) { return mixed ? loops.mixed_name : loops.name; }
 
 }    // namespace pairkernel
 }    // namespace asphtribo

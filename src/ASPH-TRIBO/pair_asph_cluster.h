@@ -48,10 +48,12 @@ namespace pairkernel {
 
   // the vectorised loop (pair_asph_kernel.h) compiled for AVX-512, AVX2 + FMA and the
   // baseline, picked by the CPU's features, or by $ASPHTRIBO_ISA = avx512|avx2|baseline;
-  // virial: also the per-pair virial (accumulators AV)
-  void run_cluster_loop(int newton, int paper, int virial, const Setup &s, int lo, int hi,
-                        double *acc, Counts &cnt);
-  const char *cluster_loop_isa();    // "avx512", "avx2" or "baseline"
+  // virial: also the per-pair virial (accumulators AV); mixed: the per-pair arithmetic
+  // in float (Setup::cdataf), the sums in double
+  void run_cluster_loop(int newton, int paper, int virial, int mixed, const Setup &s, int lo,
+                        int hi, double *acc, Counts &cnt);
+  // "avx512", "avx2" or "baseline": the loop of that precision (mixed: no AVX-512 loop)
+  const char *cluster_loop_isa(int mixed = 0);
 
 }    // namespace pairkernel
 }    // namespace asphtribo

@@ -66,7 +66,9 @@ namespace pairkernel {
   inline std::size_t acc_at(int c, int k, int l) { return ((std::size_t) c * NACC + k) * W + l; }
 
   // the record of atom (lane l of the block at blk)
-  inline void pack_atom(double *blk, int l, const double *x, const double *v, const double *g,
+  // (T = float: the block of precision mixed, pair_asph.cpp)
+  template <typename T>
+  inline void pack_atom(T *blk, int l, const double *x, const double *v, const double *g,
                         double wn, const double *sr, double c, double rho, double m)
   {
     for (int k = 0; k < 9; ++k) blk[(G + k) * W + l] = g[k];
@@ -85,7 +87,7 @@ namespace pairkernel {
   }
 
   // a padding lane: finite, far from everything (outside every cutoff), W = 0
-  inline void pack_pad(double *blk, int l)
+  template <typename T> inline void pack_pad(T *blk, int l)
   {
     for (int f = 0; f < NF; ++f) blk[f * W + l] = 0.0;
     for (int k : {0, 4, 8}) blk[(G + k) * W + l] = 1.0;
@@ -97,6 +99,7 @@ namespace pairkernel {
   struct Setup {
     double alpha_W, etacut2, alpha_Pi, beta_Pi, eps2;
     const double *cdata;     // cluster blocks, NF x W doubles each
+    const float *cdataf;     // the same in float (precision mixed; x is read from cdata)
     const int *ctype;        // atom type of each cluster
     const int *nvalid;       // real atoms of each cluster (they come first)
     const int *first, *jc;   // CSR: j clusters of local cluster A
@@ -117,13 +120,21 @@ namespace pairkernel {
 
   // local clusters [lo, hi); NEWTON = newton_pair, PAPER = visc paper; VIRIAL: also
   // the per-pair virial (per-atom virial, or the global one without fdotr) into AV
-  template <int NEWTON, int PAPER, bool VIRIAL>
+  //   T: the per-pair arithmetic (double; float for precision mixed: the separations,
+  //   the cutoff tests and the ghost rule stay in double, as do all the sums)
+  template <typename T> inline const T *blocks(const Setup &s);
+  template <> inline const double *blocks<double>(const Setup &s) { return s.cdata; }
+  template <> inline const float *blocks<float>(const Setup &s) { return s.cdataf; }
+
+  template <int NEWTON, int PAPER, bool VIRIAL, typename T = double>
   inline __attribute__((always_inline)) void
   cluster_loop(const Setup &s, int lo, int hi, double *__restrict acc, Counts &cnt)
   {
     constexpr int NA = VIRIAL ? NACC : AV;    // the accumulators this loop writes
-    const double aW = s.alpha_W, ec2 = s.etacut2, eps2 = s.eps2;
-    const double aPi = s.alpha_Pi, bPi = s.beta_Pi;
+    const T aW = s.alpha_W, ec2 = s.etacut2, eps2 = s.eps2;
+    const T aPi = s.alpha_Pi, bPi = s.beta_Pi;
+    const T *const tdata = blocks<T>(s);
+    constexpr bool MIX = sizeof(T) < sizeof(double);
     // pair counts as doubles (exact: integers far below 2^53), as unconditional adds of
     // a selected 0/1/2, which the file's -fno-trapping-math lets GCC if-convert; 64-bit
     // integer counts would need a 64-bit integer select, which SSE2 lacks, so the
@@ -137,6 +148,7 @@ namespace pairkernel {
 
     for (int A = lo; A < hi; ++A) {
       const double *__restrict pa = s.cdata + (std::size_t) A * NF * W;
+      const T *__restrict pat = tdata + (std::size_t) A * NF * W;
       const double *cutsqa = s.cutsq[s.ctype[A]];
       const int qb = s.first[A], qe = s.first[A + 1];
       const int na = s.nvalid[A];
@@ -151,6 +163,7 @@ namespace pairkernel {
       for (int q = qb; q < qe; ++q) {
         const int B = s.jc[q];
         const double *__restrict pb = s.cdata + (std::size_t) B * NF * W;
+        const T *__restrict pbt = tdata + (std::size_t) B * NF * W;
         double *__restrict ab = acc + (std::size_t) B * NACC * W;
         const double cs = cutsqa[s.ctype[B]];
         const bool self = B == A, ghost = B >= s.nclocal;
@@ -159,15 +172,15 @@ namespace pairkernel {
 
         for (int a = 0; a < na; ++a) {
           const double xi0 = pa[X * W + a], xi1 = pa[(X + 1) * W + a], xi2 = pa[(X + 2) * W + a];
-          const double vi0 = pa[V * W + a], vi1 = pa[(V + 1) * W + a], vi2 = pa[(V + 2) * W + a];
-          const double mi = pa[M * W + a], irhoi = pa[IRHO * W + a], ci = pa[C * W + a];
-          const double mrhoi = pa[MRHO * W + a], wni = pa[WN * W + a];
-          const double Mi0 = pa[GG * W + a], Mi1 = pa[(GG + 1) * W + a],
-                       Mi2 = pa[(GG + 2) * W + a], Mi3 = pa[(GG + 3) * W + a],
-                       Mi4 = pa[(GG + 4) * W + a], Mi5 = pa[(GG + 5) * W + a];
-          double Gi[9], sri[6];
-          for (int k = 0; k < 9; ++k) Gi[k] = pa[(G + k) * W + a];
-          for (int k = 0; k < 6; ++k) sri[k] = pa[(SR + k) * W + a];
+          const T vi0 = pat[V * W + a], vi1 = pat[(V + 1) * W + a], vi2 = pat[(V + 2) * W + a];
+          const T mi = pat[M * W + a], irhoi = pat[IRHO * W + a], ci = pat[C * W + a];
+          const T mrhoi = pat[MRHO * W + a], wni = pat[WN * W + a];
+          const T Mi0 = pat[GG * W + a], Mi1 = pat[(GG + 1) * W + a],
+                  Mi2 = pat[(GG + 2) * W + a], Mi3 = pat[(GG + 3) * W + a],
+                  Mi4 = pat[(GG + 4) * W + a], Mi5 = pat[(GG + 5) * W + a];
+          T Gi[9], sri[6];
+          for (int k = 0; k < 9; ++k) Gi[k] = pat[(G + k) * W + a];
+          for (int k = 0; k < 6; ++k) sri[k] = pat[(SR + k) * W + a];
           double(&ib)[NA][W] = ia[a];
           // the self pair's upper triangle, compared in doubles: an int lane test
           // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
@@ -193,65 +206,68 @@ namespace pairkernel {
             const bool above =
                 (xj0 > xi0) | ((xj0 == xi0) & ((xj1 > xi1) | ((xj1 == xi1) & (xj2 >= xi2))));
             const bool m = (rsq < cs) & (LANE[l] > lmin) & (!rule | above);
+            const T y0 = x0, y1 = x1, y2 = x2;    // the separation in T
             // |G r|^2 and G^T G r, both sides
-            const double mi0 = Mi0 * x0 + Mi3 * x1 + Mi4 * x2;
-            const double mi1 = Mi3 * x0 + Mi1 * x1 + Mi5 * x2;
-            const double mi2 = Mi4 * x0 + Mi5 * x1 + Mi2 * x2;
-            const double e2i = x0 * mi0 + x1 * mi1 + x2 * mi2;
-            const double *mj = pb + GG * W;
-            const double mj0 = mj[l] * x0 + mj[3 * W + l] * x1 + mj[4 * W + l] * x2;
-            const double mj1 = mj[3 * W + l] * x0 + mj[W + l] * x1 + mj[5 * W + l] * x2;
-            const double mj2 = mj[4 * W + l] * x0 + mj[5 * W + l] * x1 + mj[2 * W + l] * x2;
-            const double e2j = x0 * mj0 + x1 * mj1 + x2 * mj2;
+            const T mi0 = Mi0 * y0 + Mi3 * y1 + Mi4 * y2;
+            const T mi1 = Mi3 * y0 + Mi1 * y1 + Mi5 * y2;
+            const T mi2 = Mi4 * y0 + Mi5 * y1 + Mi2 * y2;
+            const T e2i = y0 * mi0 + y1 * mi1 + y2 * mi2;
+            const T *mj = pbt + GG * W;
+            const T mj0 = mj[l] * y0 + mj[3 * W + l] * y1 + mj[4 * W + l] * y2;
+            const T mj1 = mj[3 * W + l] * y0 + mj[W + l] * y1 + mj[5 * W + l] * y2;
+            const T mj2 = mj[4 * W + l] * y0 + mj[5 * W + l] * y1 + mj[2 * W + l] * y2;
+            const T e2j = y0 * mj0 + y1 * mj1 + y2 * mj2;
             const bool ini = m & (e2i <= ec2), inj = m & (e2j <= ec2);    // ordered: SSE2 has no vector "unordered >="
             ncut += m ? wcount : 0.0;
             nkernel += (ini | inj) ? wcount : 0.0;
             // gradW = -4 alpha W |eta|^2 G^T G r on each side (kernel_side of asph_math.h)
-            const double ei = -4.0 * aW * wni * math::exp_nonpos(-aW * e2i * e2i) * e2i;
-            const double ej =
-                -4.0 * aW * pb[WN * W + l] * math::exp_nonpos(-aW * e2j * e2j) * e2j;
-            const double wi = ini ? ei : 0.0, wj = inj ? ej : 0.0;
-            const double gg0 = 0.5 * (wi * mi0 + wj * mj0);
-            const double gg1 = 0.5 * (wi * mi1 + wj * mj1);
-            const double gg2 = 0.5 * (wi * mi2 + wj * mj2);
-            const double w0 = vi0 - pb[V * W + l], w1 = vi1 - pb[(V + 1) * W + l],
-                         w2 = vi2 - pb[(V + 2) * W + l];
-            const double mjm = pb[M * W + l], irhoj = pb[IRHO * W + l];
-            const double vg = w0 * gg0 + w1 * gg1 + w2 * gg2;
+            const T ei = T(-4.0) * aW * wni * math::exp_nonpos(-aW * e2i * e2i) * e2i;
+            const T ej =
+                T(-4.0) * aW * pbt[WN * W + l] * math::exp_nonpos(-aW * e2j * e2j) * e2j;
+            const T wi = ini ? ei : T(0.0), wj = inj ? ej : T(0.0);
+            const T gg0 = T(0.5) * (wi * mi0 + wj * mj0);
+            const T gg1 = T(0.5) * (wi * mi1 + wj * mj1);
+            const T gg2 = T(0.5) * (wi * mi2 + wj * mj2);
+            const T w0 = vi0 - pbt[V * W + l], w1 = vi1 - pbt[(V + 1) * W + l],
+                    w2 = vi2 - pbt[(V + 2) * W + l];
+            const T mjm = pbt[M * W + l], irhoj = pbt[IRHO * W + l];
+            const T vg = w0 * gg0 + w1 * gg1 + w2 * gg2;
             // eq. 12 (visc_Pi_pair / visc_Pi_pair_dissipative of asph_math.h)
-            const double vs = PAPER ? w0 * x0 + w1 * x1 + w2 * x2 : vg;
-            const double *g = pb + G * W;
-            const double vei = w0 * (Gi[0] * x0 + Gi[1] * x1 + Gi[2] * x2) +
-                w1 * (Gi[3] * x0 + Gi[4] * x1 + Gi[5] * x2) +
-                w2 * (Gi[6] * x0 + Gi[7] * x1 + Gi[8] * x2);
-            const double vej = w0 * (g[l] * x0 + g[W + l] * x1 + g[2 * W + l] * x2) +
-                w1 * (g[3 * W + l] * x0 + g[4 * W + l] * x1 + g[5 * W + l] * x2) +
-                w2 * (g[6 * W + l] * x0 + g[7 * W + l] * x1 + g[8 * W + l] * x2);
+            const T vs = PAPER ? w0 * y0 + w1 * y1 + w2 * y2 : vg;
+            const T *g = pbt + G * W;
+            const T vei = w0 * (Gi[0] * y0 + Gi[1] * y1 + Gi[2] * y2) +
+                w1 * (Gi[3] * y0 + Gi[4] * y1 + Gi[5] * y2) +
+                w2 * (Gi[6] * y0 + Gi[7] * y1 + Gi[8] * y2);
+            const T vej = w0 * (g[l] * y0 + g[W + l] * y1 + g[2 * W + l] * y2) +
+                w1 * (g[3 * W + l] * y0 + g[4 * W + l] * y1 + g[5 * W + l] * y2) +
+                w2 * (g[6 * W + l] * y0 + g[7 * W + l] * y1 + g[8 * W + l] * y2);
             // mu = v.eta / (|eta|^2 + eps^2) on both sides with one division
-            const double di = e2i + eps2, dj = e2j + eps2, dij = 1.0 / (di * dj);
-            double mui = vei * dj * dij, muj = vej * di * dij;
+            const T di = e2i + eps2, dj = e2j + eps2, dij = T(1.0) / (di * dj);
+            T mui = vei * dj * dij, muj = vej * di * dij;
             if (!PAPER) mui = -std::fabs(mui), muj = -std::fabs(muj);
-            const double cij = 0.5 * (ci + pb[C * W + l]);
-            const double Pv = 0.5 * ((-aPi * cij * mui + bPi * mui * mui) * irhoi +
-                                     (-aPi * cij * muj + bPi * muj * muj) * irhoj);
-            const double Pi = (PAPER ? vs < 0.0 : vs > 0.0) ? Pv : 0.0;
+            const T cij = T(0.5) * (ci + pbt[C * W + l]);
+            const T Pv = T(0.5) * ((-aPi * cij * mui + bPi * mui * mui) * irhoi +
+                                   (-aPi * cij * muj + bPi * muj * muj) * irhoj);
+            const T Pi = (PAPER ? vs < T(0.0) : vs > T(0.0)) ? Pv : T(0.0);
             // A = sr_i + sr_j - Pi I (symmetric), Ag = A g
-            const double *srj = pb + SR * W;
-            const double Axx = sri[0] + srj[l] - Pi, Ayy = sri[1] + srj[W + l] - Pi,
-                         Azz = sri[2] + srj[2 * W + l] - Pi;
-            const double Axy = sri[3] + srj[3 * W + l], Axz = sri[4] + srj[4 * W + l],
-                         Ayz = sri[5] + srj[5 * W + l];
-            const double Ag0 = Axx * gg0 + Axy * gg1 + Axz * gg2;
-            const double Ag1 = Axy * gg0 + Ayy * gg1 + Ayz * gg2;
-            const double Ag2 = Axz * gg0 + Ayz * gg1 + Azz * gg2;
-            const double vAg = w0 * Ag0 + w1 * Ag1 + w2 * Ag2;
+            const T *srj = pbt + SR * W;
+            const T Axx = sri[0] + srj[l] - Pi, Ayy = sri[1] + srj[W + l] - Pi,
+                    Azz = sri[2] + srj[2 * W + l] - Pi;
+            const T Axy = sri[3] + srj[3 * W + l], Axz = sri[4] + srj[4 * W + l],
+                    Ayz = sri[5] + srj[5 * W + l];
+            const T Ag0 = Axx * gg0 + Axy * gg1 + Axz * gg2;
+            const T Ag1 = Axy * gg0 + Ayy * gg1 + Ayz * gg2;
+            const T Ag2 = Axz * gg0 + Ayz * gg1 + Azz * gg2;
+            const T vAg = w0 * Ag0 + w1 * Ag1 + w2 * Ag2;
             // i side: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
-            ib[AF][l] += mjm * Ag0;
-            ib[AF + 1][l] += mjm * Ag1;
-            ib[AF + 2][l] += mjm * Ag2;
+            // (mixed: the pair's force m_i m_j A g itself, so that j gets exactly minus
+            // what i gets; double keeps m_i for the end, as the results have always been)
+            ib[AF][l] += (MIX ? mi * mjm : mjm) * Ag0;
+            ib[AF + 1][l] += (MIX ? mi * mjm : mjm) * Ag1;
+            ib[AF + 2][l] += (MIX ? mi * mjm : mjm) * Ag2;
             ib[ADRHO][l] += mjm * vg;
-            ib[ADU][l] += -0.5 * mjm * vAg;
-            const double cL = -pb[MRHO * W + l];
+            ib[ADU][l] += T(-0.5) * mjm * vAg;
+            const T cL = -pbt[MRHO * W + l];
             ib[AL][l] += cL * w0 * gg0, ib[AL + 1][l] += cL * w0 * gg1;
             ib[AL + 2][l] += cL * w0 * gg2, ib[AL + 3][l] += cL * w1 * gg0;
             ib[AL + 4][l] += cL * w1 * gg1, ib[AL + 5][l] += cL * w1 * gg2;
@@ -259,17 +275,17 @@ namespace pairkernel {
             ib[AL + 8][l] += cL * w2 * gg2;
             // j side (masked lanes add zeros; a ghost j without newton gets nothing,
             // its own rank computes the pair again)
-            const double mm = mjm * mi;
-            const double jw = (NEWTON || !ghost) ? 1.0 : 0.0;
+            const T mm = mjm * mi;
+            const T jw = (NEWTON || !ghost) ? T(1.0) : T(0.0);
             // viscous heating of the pair, m_i du_i + m_j du_j from the Pi term alone:
             // mm Pi vg / 2 on each side (the j side only where this rank adds it)
-            qvisc += (0.5 + 0.5 * jw) * mm * Pi * vg;
+            qvisc += (T(0.5) + T(0.5) * jw) * mm * Pi * vg;
             ab[AF * W + l] -= jw * mm * Ag0;
             ab[(AF + 1) * W + l] -= jw * mm * Ag1;
             ab[(AF + 2) * W + l] -= jw * mm * Ag2;
             ab[ADRHO * W + l] += jw * mi * vg;
-            ab[ADU * W + l] += jw * -0.5 * mi * vAg;
-            const double c0 = -jw * mrhoi * w0, c1 = -jw * mrhoi * w1, c2 = -jw * mrhoi * w2;
+            ab[ADU * W + l] += jw * T(-0.5) * mi * vAg;
+            const T c0 = -jw * mrhoi * w0, c1 = -jw * mrhoi * w1, c2 = -jw * mrhoi * w2;
             ab[AL * W + l] += c0 * gg0, ab[(AL + 1) * W + l] += c0 * gg1;
             ab[(AL + 2) * W + l] += c0 * gg2, ab[(AL + 3) * W + l] += c1 * gg0;
             ab[(AL + 4) * W + l] += c1 * gg1, ab[(AL + 5) * W + l] += c1 * gg2;
@@ -278,9 +294,9 @@ namespace pairkernel {
             if constexpr (VIRIAL) {
               // r (x) f of the pair, f = m_i m_j Ag on i; half to each side (the i side
               // times m_i below), the j side where this rank adds it (ev_tally_xyz)
-              const double v0 = x0 * Ag0, v1 = x1 * Ag1, v2 = x2 * Ag2, v3 = x0 * Ag1,
-                           v4 = x0 * Ag2, v5 = x1 * Ag2;
-              const double hi_ = 0.5 * mjm, hj = 0.5 * jw * mm;
+              const T v0 = y0 * Ag0, v1 = y1 * Ag1, v2 = y2 * Ag2, v3 = y0 * Ag1,
+                      v4 = y0 * Ag2, v5 = y1 * Ag2;
+              const T hi_ = T(0.5) * mjm, hj = T(0.5) * jw * mm;
               ib[AV][l] += hi_ * v0, ib[AV + 1][l] += hi_ * v1, ib[AV + 2][l] += hi_ * v2;
               ib[AV + 3][l] += hi_ * v3, ib[AV + 4][l] += hi_ * v4, ib[AV + 5][l] += hi_ * v5;
               ab[AV * W + l] += hj * v0, ab[(AV + 1) * W + l] += hj * v1;
@@ -298,7 +314,7 @@ namespace pairkernel {
         for (int k = 0; k < NA; ++k) {
           double sum = 0.0;
           for (int l = 0; l < W; ++l) sum += ia[a][k][l];
-          ai[k * W + a] += (k < ADRHO || k >= AV ? mi : 1.0) * sum;
+          ai[k * W + a] += ((k < ADRHO && !MIX) || k >= AV ? mi : 1.0) * sum;
         }
       }
     }

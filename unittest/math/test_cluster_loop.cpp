@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <tuple>
 #include <vector>
 
 namespace am = asphtribo::math;
@@ -109,7 +110,7 @@ Rates reference(const Atoms &a, double cut, bool paper)
 }
 
 // the cluster list and loop, set up as pair_asph.cpp does (one rank, no ghosts)
-Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial)
+Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial, bool mixed = false)
 {
   const am::KernelParams kp = am::kernel_params(ALPHA_W);
   std::vector<const double *> xp(a.n);
@@ -123,21 +124,29 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial)
   cl.build(xp.data(), type.data(), a.n, a.n, typeflag, interact, cutp, 0.0, 1);
 
   std::vector<double> cdata((std::size_t) cl.nclus * pk::NF * pk::W);
+  std::vector<float> cdataf(cdata.size());
   for (int c = 0; c < cl.nclus; ++c) {
     double *blk = &cdata[(std::size_t) c * pk::NF * pk::W];
     double *bx = &cl.box[(std::size_t) 6 * c];
     for (int l = 0; l < pk::W; ++l) {
       const int i = cl.perm[(std::size_t) c * pk::W + l];
+      float *blkf = &cdataf[(std::size_t) c * pk::NF * pk::W];
       if (i < 0) {
         pk::pack_pad(blk, l);
+        pk::pack_pad(blkf, l);
         continue;
       }
       const double p = am::eos_pressure(H_CR, a.rho[i], a.u[i]);
       double sr[6];
       asphtribo::pairmath::stress_over_rho2_sym6(p, &a.s[6 * i], a.rho[i], sr);
-      pk::pack_atom(blk, l, &a.x[3 * i], &a.v[3 * i], &a.g[9 * i],
-                    kp.norm * am::load_mat9(&a.g[9 * i]).determinant(), sr,
-                    am::eos_sound_speed(H_CR, a.rho[i], p), a.rho[i], a.m[i]);
+      for (int f = 0; f < 2; ++f) {
+        auto pack = [&](auto *b) {
+          pk::pack_atom(b, l, &a.x[3 * i], &a.v[3 * i], &a.g[9 * i],
+                        kp.norm * am::load_mat9(&a.g[9 * i]).determinant(), sr,
+                        am::eos_sound_speed(H_CR, a.rho[i], p), a.rho[i], a.m[i]);
+        };
+        f ? pack(blkf) : pack(blk);
+      }
       for (int d = 0; d < 3; ++d) {
         bx[d] = l ? std::min(bx[d], a.x[3 * i + d]) : a.x[3 * i + d];
         bx[3 + d] = l ? std::max(bx[3 + d], a.x[3 * i + d]) : a.x[3 * i + d];
@@ -151,6 +160,7 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial)
   s.beta_Pi = B_PI;
   s.eps2 = EPS * EPS;
   s.cdata = cdata.data();
+  s.cdataf = cdataf.data();
   s.ctype = cl.ctype.data();
   s.nvalid = cl.nvalid.data();
   s.first = cl.first.data();
@@ -163,7 +173,7 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial)
   s.nlanes = pk::W;
   std::vector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::W, 0.0);
   pk::Counts cnt = {0.0, 0.0, 0.0};
-  pk::run_cluster_loop(1, paper, virial, s, 0, cl.nclocal, acc.data(), cnt);
+  pk::run_cluster_loop(1, paper, virial, mixed, s, 0, cl.nclocal, acc.data(), cnt);
 
   Rates r(a.n);
   for (int c = 0; c < cl.nclus; ++c)
@@ -195,13 +205,13 @@ double maxabs(const std::vector<double> &v)
 }
 
 void expect_close(const std::vector<double> &got, const std::vector<double> &want,
-                  const char *what)
+                  const char *what, double rtol = 1e-12)
 {
   const double scale = maxabs(want);
   ASSERT_GT(scale, 0.0) << what;
   double err = 0.0;
   for (std::size_t k = 0; k < want.size(); ++k) err = std::max(err, std::fabs(got[k] - want[k]));
-  EXPECT_LT(err, 1e-12 * scale) << what << ": max error " << err << " of " << scale
+  EXPECT_LT(err, rtol * scale) << what << ": max error " << err << " of " << scale
                                 << " (loop " << pk::cluster_loop_isa() << ")";
 }
 
@@ -224,6 +234,36 @@ void compare(bool paper)
 }
 
 }    // namespace
+
+// precision mixed: the per-pair arithmetic in float, the sums in double
+void compare_mixed(bool paper)
+{
+  const Atoms a = make_atoms(6, 5, 4, paper ? 21u : 22u);
+  const Rates want = reference(a, 2.5, paper);
+  const Rates got = cluster_loop(a, 2.5, paper, true, true);
+  // float's 6e-8 per operation, a few hundred operations and sums of 100 pairs
+  for (auto [g, w, what] : {std::tuple{&got.f, &want.f, "f"}, {&got.drho, &want.drho, "drho"},
+                            {&got.du, &want.du, "du"}, {&got.L, &want.L, "L"},
+                            {&got.vir, &want.vir, "virial"}}) {
+    expect_close(*g, *w, what, 2e-5);
+    // and it is float: not the double result (so the test sees the mixed loop at all)
+    double err = 0.0;
+    for (std::size_t k = 0; k < w->size(); ++k) err = std::max(err, std::fabs((*g)[k] - (*w)[k]));
+    EXPECT_GT(err, 1e-12 * maxabs(*w)) << what;
+  }
+  // momentum: each pair's force on j is minus that on i, summed in double
+  for (int d = 0; d < 3; ++d) {
+    double sum = 0.0;
+    for (int i = 0; i < a.n; ++i) sum += got.f[3 * i + d];
+    EXPECT_LT(std::fabs(sum), 1e-13 * maxabs(got.f) * a.n) << d;
+  }
+}
+
+// Catches: a term of the float loop that differs from the double reference beyond
+// float round-off (a constant left in double is harmless, a wrong one is not), a
+// float block packed wrongly, and momentum no longer conserved pair by pair.
+TEST(ClusterLoop, MixedPrecisionWithinFloatRoundOff) { compare_mixed(false); }
+TEST(ClusterLoop, MixedPrecisionPaperViscosity) { compare_mixed(true); }
 
 // Catches: any term of the vector loop (kernel gradient, viscosity, stress tensor,
 // velocity gradient, the j side, the virial) differing from the Eigen reference, a

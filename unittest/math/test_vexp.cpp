@@ -65,3 +65,35 @@ TEST(VectorExp, VectorisedLoopEqualsScalarCalls)
     EXPECT_EQ(y[n], exp_nonpos(xn)) << n;
   }
 }
+
+namespace {
+
+double ulps_f(float got, double want)
+{
+  const float w = (float) want;
+  const double ulp = (double) std::nextafter(w, INFINITY) - (double) w;
+  return std::fabs((double) got - want) / ulp;
+}
+
+}    // namespace
+
+// The float version (precision mixed). Catches a wrong coefficient or ln 2 split, a
+// rounding of k that leaves |r| > ln2/2, and a wrong float exponent bias.
+TEST(VectorExpFloat, WithinTwoUlpOnTheWholeRange)
+{
+  std::mt19937_64 gen(54321);
+  std::uniform_real_distribution<float> wide(-87.0f, 0.0f), kernel(-14.0f, 0.0f);
+  double worst = 0.0;
+  for (int n = 0; n < 400000; ++n) {
+    const float x = n % 2 ? wide(gen) : kernel(gen);
+    worst = std::fmax(worst, ulps_f(exp_nonpos(x), std::exp((double) x)));
+  }
+  EXPECT_LE(worst, 2.0);
+  EXPECT_EQ(exp_nonpos(0.0f), 1.0f);
+  for (int k = 1; k <= 125; ++k) {    // near 2^-k: every exponent the bias makes
+    const float x = -k * 0.693147180559945f;
+    EXPECT_LE(ulps_f(exp_nonpos(x), std::exp((double) x)), 2.0) << k;
+  }
+  EXPECT_EQ(exp_nonpos(-1e30f), exp_nonpos(-87.0f));
+  EXPECT_GT(exp_nonpos(-87.0f), 0.0f);
+}
