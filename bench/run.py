@@ -298,11 +298,14 @@ run 1
 """
 
 
+PAPER_REPS = None    # --paper-reps
+
+
 def bench_paper(lmp, plugin, work, quick, reps, extra=()):
     """extra: (ISA or None, precision) of more 2-rank cases"""
     base = paper_data(work, quick)
     steps = 3 if quick else 2
-    reps = reps if quick else 1    # the paper-size runs are long
+    reps = reps if quick else (PAPER_REPS or 1)    # the paper-size runs are long
     natoms = int(re.search(r"(\d+) atoms", open(base + ".data").read(2000)).group(1))
     # (label, ranks, threads, per-atom virial, the case its speed-up is relative to)
     one_l, vir_l = "1 rank, 1 thread", "1 rank, 1 thread, per-atom virial"
@@ -381,6 +384,8 @@ def main():
     ap.add_argument("--isa", default="avx2,baseline",
                     help="extra pair-cost rows of asph with its vector loop for these "
                     "instruction sets (comma list of avx512, avx2, baseline; '' for none)")
+    ap.add_argument("--paper-reps", type=int,
+                    help="interleaved reps of the paper-size cases (default 1)")
     ap.add_argument("--paper-isa", action="store_true",
                     help="the paper-size system on 2 ranks with each --isa loop too")
     ap.add_argument("--mixed", action="store_true",
@@ -392,6 +397,8 @@ def main():
                     "and print the ratios to it")
     ap.add_argument("--native-lmp", help="that -march=native lmp (implies --native)")
     a = ap.parse_args()
+    global PAPER_REPS
+    PAPER_REPS = a.paper_reps
     build = os.path.abspath(a.build)
     plugin = os.path.join(build, "asphtriboplugin.so")
     if not os.path.exists(plugin):

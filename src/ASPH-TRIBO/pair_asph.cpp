@@ -295,11 +295,14 @@ void PairASPH::compute(int eflag, int vflag)
       nkernel += cnt.kernel;
       qvisc += cnt.visc;
     }
+    // reduction over the threads into the atoms, in thread order (deterministic); the
+    // thread's share of the global virial in a local (a shared array would put the
+    // threads' partial sums on one cache line)
+    double vsum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 #if defined(_OPENMP)
 #pragma omp barrier
 #pragma omp for schedule(static)
 #endif
-    // reduction over the threads into the atoms, in thread order (deterministic)
     for (int c = 0; c < cl.nclus; ++c) {
       for (int l = 0; l < cl.nvalid[c]; ++l) {
         const int i = cl.perm[(size_t) c * pk::W + l];
@@ -313,11 +316,13 @@ void PairASPH::compute(int eflag, int vflag)
           for (int k = 0; k < 6; ++k) {
             const double v = b[pk::acc_at(c, pk::AV + k, l)];
             if (vflag_atom) vatom[i][k] += v;
-            vpart[6 * tid + k] += v;
+            vsum[k] += v;
           }
         }
       }
     }
+    if (need_virial)
+      for (int k = 0; k < 6; ++k) vpart[6 * tid + k] = vsum[k];
   }
   // the global virial without fdotr: every pair's share, owned and ghost atoms alike
   // (ev_tally_xyz's newton rule is in the j-side weight of the loop)
