@@ -233,24 +233,8 @@ void PairASPH::compute(int eflag, int vflag)
     }
   }
 
-  pk::Setup ks;
-  ks.alpha_W = kp.alpha_W;
-  ks.etacut2 = kp.eta_cut * kp.eta_cut;
-  ks.alpha_Pi = par.alpha_Pi;
-  ks.beta_Pi = par.beta_Pi;
-  ks.eps2 = par.eps * par.eps;
-  ks.cdata = cdata;
-  ks.cdataf = cdataf;
-  ks.ctype = cl.ctype.data();
-  ks.nvalid = cl.nvalid.data();
-  ks.first = cl.first.data();
-  ks.jc = cl.jc.data();
-  ks.jrule = cl.jrule.data();
-  ks.cbox = cl.box.data();
-  ks.cutsq = cutsq;
-  ks.nclocal = cl.nclocal;
-  ks.nlocal = nlocal;
-  ks.nlanes = pk::W;
+  const pk::Setup ks = cl.setup(kp.alpha_W, kp.eta_cut, par.alpha_Pi, par.beta_Pi, par.eps,
+                                cdata, cdataf, cutsq, nlocal);
 
   // the virial per pair is needed only without fdotr or per atom (pair asph keeps
   // centroidstressflag = CENTROID_SAME, so the centroid virial is the per-atom one): the

@@ -178,6 +178,31 @@ namespace pairkernel {
   // target_clones("arch=...") would test the CPU model, which virtual machines often
   // do not report: feature tests instead.)
 
+  Setup ClusterList::setup(double alpha_W, double eta_cut, double alpha_Pi, double beta_Pi,
+                           double eps, const double *cdata, const float *cdataf,
+                           double **cutsq, int nlocal) const
+  {
+    Setup s;
+    s.alpha_W = alpha_W;
+    s.etacut2 = eta_cut * eta_cut;
+    s.alpha_Pi = alpha_Pi;
+    s.beta_Pi = beta_Pi;
+    s.eps2 = eps * eps;
+    s.cdata = cdata;
+    s.cdataf = cdataf;
+    s.ctype = ctype.data();
+    s.nvalid = nvalid.data();
+    s.first = first.data();
+    s.jc = jc.data();
+    s.jrule = jrule.data();
+    s.cbox = box.data();
+    s.cutsq = cutsq;
+    s.nclocal = nclocal;
+    s.nlocal = nlocal;
+    s.nlanes = W;
+    return s;
+  }
+
   namespace {
 
     using LoopFn = void (*)(int, int, int, const Setup &, int, int, double *, Counts &);

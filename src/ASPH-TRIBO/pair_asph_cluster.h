@@ -44,6 +44,10 @@ namespace pairkernel {
     std::vector<int> first, jc;     // CSR over owned clusters: their j clusters
     std::vector<unsigned char> jrule;    // per jc entry: the ghost rule per lane
     double lane_fill() const;       // real atoms / lanes
+    // the pair loop's set-up over this list: the model's parameters, the blocks
+    // (cdataf: the float ones of precision mixed, or null), cutsq[ti][tj]
+    Setup setup(double alpha_W, double eta_cut, double alpha_Pi, double beta_Pi, double eps,
+                const double *cdata, const float *cdataf, double **cutsq, int nlocal) const;
   };
 
   // the vectorised loop (pair_asph_kernel.h) compiled for AVX-512, AVX2 + FMA and the

@@ -153,24 +153,8 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial, bool mix
       }
     }
   }
-  pk::Setup s;
-  s.alpha_W = kp.alpha_W;
-  s.etacut2 = kp.eta_cut * kp.eta_cut;
-  s.alpha_Pi = A_PI;
-  s.beta_Pi = B_PI;
-  s.eps2 = EPS * EPS;
-  s.cdata = cdata.data();
-  s.cdataf = cdataf.data();
-  s.ctype = cl.ctype.data();
-  s.nvalid = cl.nvalid.data();
-  s.first = cl.first.data();
-  s.jc = cl.jc.data();
-  s.jrule = cl.jrule.data();
-  s.cbox = cl.box.data();
-  s.cutsq = cutsq;
-  s.nclocal = cl.nclocal;
-  s.nlocal = a.n;
-  s.nlanes = pk::W;
+  const pk::Setup s = cl.setup(kp.alpha_W, kp.eta_cut, A_PI, B_PI, EPS, cdata.data(),
+                               cdataf.data(), cutsq, a.n);
   std::vector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::W, 0.0);
   pk::Counts cnt = {0.0, 0.0, 0.0};
   pk::run_cluster_loop(1, paper, virial, mixed, s, 0, cl.nclocal, acc.data(), cnt);
