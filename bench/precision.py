@@ -22,6 +22,7 @@ import sys
 HERE = os.path.dirname(os.path.realpath(__file__))
 SRC = os.path.dirname(HERE)
 TESTS = ["physics/test_conservation.py", "physics/test_kinematics.py",
+         "physics/test_shear_wave.py",
          "physics/test_integrator.py", "physics/test_pair_reference.py",
          "physics/test_parallel.py", "physics/test_threads.py"]
 
