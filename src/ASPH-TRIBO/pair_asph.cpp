@@ -212,25 +212,21 @@ void PairASPH::compute(int eflag, int vflag)
 #endif
   for (int c = 0; c < cl.nclus; ++c) {
     double *blk = cdata + (size_t) c * pk::NF * pk::W;
-    float *blkf = mixed ? cdataf + (size_t) c * pk::NF * pk::W : nullptr;
     double *bx = clist->box.data() + (size_t) 6 * c;
     for (int l = 0; l < pk::W; ++l) {
       const int i = cl.perm[(size_t) c * pk::W + l];
       if (i < 0) {
         pk::pack_pad(blk, l);
-        if (mixed) pk::pack_pad(blkf, l);
         continue;
       }
       pk::pack_atom(blk, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i],
                     rho[i], mass[type[i]]);
-      if (mixed)
-        pk::pack_atom(blkf, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i],
-                      rho[i], mass[type[i]]);
       for (int a = 0; a < 3; ++a) {
         bx[a] = l ? std::min(bx[a], x[i][a]) : x[i][a];
         bx[3 + a] = l ? std::max(bx[3 + a], x[i][a]) : x[i][a];
       }
     }
+    if (mixed) pk::to_float_block(blk, cdataf + (size_t) c * pk::NF * pk::W);
   }
 
   const pk::Setup ks = cl.setup(kp.alpha_W, kp.eta_cut, par.alpha_Pi, par.beta_Pi, par.eps,

@@ -66,9 +66,7 @@ namespace pairkernel {
   inline std::size_t acc_at(int c, int k, int l) { return ((std::size_t) c * NACC + k) * W + l; }
 
   // the record of atom (lane l of the block at blk)
-  // (T = float: the block of precision mixed, pair_asph.cpp)
-  template <typename T>
-  inline void pack_atom(T *blk, int l, const double *x, const double *v, const double *g,
+  inline void pack_atom(double *blk, int l, const double *x, const double *v, const double *g,
                         double wn, const double *sr, double c, double rho, double m)
   {
     for (int k = 0; k < 9; ++k) blk[(G + k) * W + l] = g[k];
@@ -87,13 +85,19 @@ namespace pairkernel {
   }
 
   // a padding lane: finite, far from everything (outside every cutoff), W = 0
-  template <typename T> inline void pack_pad(T *blk, int l)
+  inline void pack_pad(double *blk, int l)
   {
     for (int f = 0; f < NF; ++f) blk[f * W + l] = 0.0;
     for (int k : {0, 4, 8}) blk[(G + k) * W + l] = 1.0;
     for (int k = 0; k < 3; ++k) blk[(GG + k) * W + l] = 1.0;
     blk[C * W + l] = blk[IRHO * W + l] = blk[M * W + l] = blk[MRHO * W + l] = 1.0;
     for (int a = 0; a < 3; ++a) blk[(X + a) * W + l] = 1.0e10;
+  }
+
+  // the float copy of a packed block (precision mixed): every field rounded once
+  inline void to_float_block(const double *blk, float *blkf)
+  {
+    for (int k = 0; k < NF * W; ++k) blkf[k] = (float) blk[k];
   }
 
   struct Setup {
@@ -118,13 +122,15 @@ namespace pairkernel {
     double visc;    // viscous heating rate sum_i m_i (du_i/dt)_Pi of these pairs (energy/time)
   };
 
-  // local clusters [lo, hi); NEWTON = newton_pair, PAPER = visc paper; VIRIAL: also
-  // the per-pair virial (per-atom virial, or the global one without fdotr) into AV
-  //   T: the per-pair arithmetic (double; float for precision mixed: the separations,
-  //   the cutoff tests and the ghost rule stay in double, as do all the sums)
+  // the blocks the loop of type T reads its fields from
   template <typename T> inline const T *blocks(const Setup &s);
   template <> inline const double *blocks<double>(const Setup &s) { return s.cdata; }
   template <> inline const float *blocks<float>(const Setup &s) { return s.cdataf; }
+
+  // local clusters [lo, hi); NEWTON = newton_pair, PAPER = visc paper; VIRIAL: also
+  // the per-pair virial (per-atom virial, or the global one without fdotr) into AV;
+  // T: the per-pair arithmetic (double; float for precision mixed: the separations,
+  // the cutoff tests and the ghost rule stay in double, as do all the sums)
 
   template <int NEWTON, int PAPER, bool VIRIAL, typename T = double>
   inline __attribute__((always_inline)) void

@@ -130,28 +130,22 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial, bool mix
     double *bx = &cl.box[(std::size_t) 6 * c];
     for (int l = 0; l < pk::W; ++l) {
       const int i = cl.perm[(std::size_t) c * pk::W + l];
-      float *blkf = &cdataf[(std::size_t) c * pk::NF * pk::W];
       if (i < 0) {
         pk::pack_pad(blk, l);
-        pk::pack_pad(blkf, l);
         continue;
       }
       const double p = am::eos_pressure(H_CR, a.rho[i], a.u[i]);
       double sr[6];
       asphtribo::pairmath::stress_over_rho2_sym6(p, &a.s[6 * i], a.rho[i], sr);
-      for (int f = 0; f < 2; ++f) {
-        auto pack = [&](auto *b) {
-          pk::pack_atom(b, l, &a.x[3 * i], &a.v[3 * i], &a.g[9 * i],
-                        kp.norm * am::load_mat9(&a.g[9 * i]).determinant(), sr,
-                        am::eos_sound_speed(H_CR, a.rho[i], p), a.rho[i], a.m[i]);
-        };
-        f ? pack(blkf) : pack(blk);
-      }
+      pk::pack_atom(blk, l, &a.x[3 * i], &a.v[3 * i], &a.g[9 * i],
+                    kp.norm * am::load_mat9(&a.g[9 * i]).determinant(), sr,
+                    am::eos_sound_speed(H_CR, a.rho[i], p), a.rho[i], a.m[i]);
       for (int d = 0; d < 3; ++d) {
         bx[d] = l ? std::min(bx[d], a.x[3 * i + d]) : a.x[3 * i + d];
         bx[3 + d] = l ? std::max(bx[3 + d], a.x[3 * i + d]) : a.x[3 * i + d];
       }
     }
+    pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::W]);
   }
   const pk::Setup s = cl.setup(kp.alpha_W, kp.eta_cut, A_PI, B_PI, EPS, cdata.data(),
                                cdataf.data(), cutsq, a.n);

@@ -13,10 +13,12 @@ using asphtribo::math::exp_nonpos;
 
 namespace {
 
-double ulps(double got, double want)
+// |got - want| in ulps of T at want (T = double, or float for the float exp)
+template <typename T> double ulps(T got, double want)
 {
-  const double ulp = std::nextafter(want, INFINITY) - want;
-  return std::fabs(got - want) / ulp;
+  const T w = (T) want;
+  const double ulp = (double) std::nextafter(w, (T) INFINITY) - (double) w;
+  return std::fabs((double) got - want) / ulp;
 }
 
 }    // namespace
@@ -66,17 +68,6 @@ TEST(VectorExp, VectorisedLoopEqualsScalarCalls)
   }
 }
 
-namespace {
-
-double ulps_f(float got, double want)
-{
-  const float w = (float) want;
-  const double ulp = (double) std::nextafter(w, INFINITY) - (double) w;
-  return std::fabs((double) got - want) / ulp;
-}
-
-}    // namespace
-
 // The float version (precision mixed). Catches a wrong coefficient or ln 2 split, a
 // rounding of k that leaves |r| > ln2/2, and a wrong float exponent bias.
 TEST(VectorExpFloat, WithinTwoUlpOnTheWholeRange)
@@ -86,13 +77,13 @@ TEST(VectorExpFloat, WithinTwoUlpOnTheWholeRange)
   double worst = 0.0;
   for (int n = 0; n < 400000; ++n) {
     const float x = n % 2 ? wide(gen) : kernel(gen);
-    worst = std::fmax(worst, ulps_f(exp_nonpos(x), std::exp((double) x)));
+    worst = std::fmax(worst, ulps(exp_nonpos(x), std::exp((double) x)));
   }
   EXPECT_LE(worst, 2.0);
   EXPECT_EQ(exp_nonpos(0.0f), 1.0f);
   for (int k = 1; k <= 125; ++k) {    // near 2^-k: every exponent the bias makes
     const float x = -k * 0.693147180559945f;
-    EXPECT_LE(ulps_f(exp_nonpos(x), std::exp((double) x)), 2.0) << k;
+    EXPECT_LE(ulps(exp_nonpos(x), std::exp((double) x)), 2.0) << k;
   }
   EXPECT_EQ(exp_nonpos(-1e30f), exp_nonpos(-87.0f));
   EXPECT_GT(exp_nonpos(-87.0f), 0.0f);
