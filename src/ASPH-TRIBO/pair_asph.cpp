@@ -230,7 +230,7 @@ void PairASPH::compute(int eflag, int vflag)
   }
 
   const pk::Setup ks = cl.setup(kp.alpha_W, kp.eta_cut, par.alpha_Pi, par.beta_Pi, par.eps,
-                                cdata, cdataf, cutsq, nlocal);
+                                cdata, cdataf, cutsq);
 
   // the virial per pair is needed only without fdotr or per atom (pair asph keeps
   // centroidstressflag = CENTROID_SAME, so the centroid virial is the per-atom one): the

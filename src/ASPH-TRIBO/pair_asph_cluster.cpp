@@ -180,7 +180,7 @@ namespace pairkernel {
 
   Setup ClusterList::setup(double alpha_W, double eta_cut, double alpha_Pi, double beta_Pi,
                            double eps, const double *cdata, const float *cdataf,
-                           double **cutsq, int nlocal) const
+                           double **cutsq) const
   {
     Setup s;
     s.alpha_W = alpha_W;
@@ -198,7 +198,6 @@ namespace pairkernel {
     s.cbox = box.data();
     s.cutsq = cutsq;
     s.nclocal = nclocal;
-    s.nlocal = nlocal;
     s.nlanes = W;
     return s;
   }

@@ -47,7 +47,7 @@ namespace pairkernel {
     // the pair loop's set-up over this list: the model's parameters, the blocks
     // (cdataf: the float ones of precision mixed, or null), cutsq[ti][tj]
     Setup setup(double alpha_W, double eta_cut, double alpha_Pi, double beta_Pi, double eps,
-                const double *cdata, const float *cdataf, double **cutsq, int nlocal) const;
+                const double *cdata, const float *cdataf, double **cutsq) const;
   };
 
   // the vectorised loop (pair_asph_kernel.h) compiled for AVX-512, AVX2 + FMA and the

@@ -111,7 +111,6 @@ namespace pairkernel {
     const double *cbox;      // per cluster: bounding box of this step, lo xyz, hi xyz
     double **cutsq;
     int nclocal;             // clusters [0, nclocal) hold owned atoms
-    int nlocal;
     int nlanes;              // W
   };
 

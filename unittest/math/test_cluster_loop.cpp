@@ -148,7 +148,7 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial, bool mix
     pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::W]);
   }
   const pk::Setup s = cl.setup(kp.alpha_W, kp.eta_cut, A_PI, B_PI, EPS, cdata.data(),
-                               cdataf.data(), cutsq, a.n);
+                               cdataf.data(), cutsq);
   std::vector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::W, 0.0);
   pk::Counts cnt = {0.0, 0.0, 0.0};
   pk::run_cluster_loop(1, paper, virial, mixed, s, 0, cl.nclocal, acc.data(), cnt);
