@@ -206,41 +206,40 @@ namespace pairkernel {
 
     using LoopFn = void (*)(int, int, int, const Setup &, int, int, double *, Counts &);
 
-    template <int NEWTON, int PAPER, typename T>
+    template <int NEWTON, int PAPER, typename T, int R>
     inline __attribute__((always_inline)) void loop_body(int virial, const Setup &s, int lo,
                                                          int hi, double *acc, Counts &cnt)
     {
       if (virial)
-        cluster_loop<NEWTON, PAPER, true, T>(s, lo, hi, acc, cnt);
+        cluster_loop<NEWTON, PAPER, true, T, R>(s, lo, hi, acc, cnt);
       else
-        cluster_loop<NEWTON, PAPER, false, T>(s, lo, hi, acc, cnt);
+        cluster_loop<NEWTON, PAPER, false, T, R>(s, lo, hi, acc, cnt);
     }
 
-    // T: double, or float for precision mixed (each its own function, so that each can
-    // have its own target options)
-#define ASPHTRIBO_LOOP_FN(NAME, ATTR, T)                                                \
+    // T: double, or float for precision mixed; R: i atoms per pass (each its own
+    // function, so that each can have its own target options)
+#define ASPHTRIBO_LOOP_FN(NAME, ATTR, T, R)                                             \
   ATTR void NAME(int newton, int paper, int virial, const Setup &s, int lo, int hi,      \
                  double *acc, Counts &cnt)                                               \
   {                                                                                      \
     if (newton)                                                                          \
-      paper ? loop_body<1, 1, T>(virial, s, lo, hi, acc, cnt)                            \
-            : loop_body<1, 0, T>(virial, s, lo, hi, acc, cnt);                           \
+      paper ? loop_body<1, 1, T, R>(virial, s, lo, hi, acc, cnt)                         \
+            : loop_body<1, 0, T, R>(virial, s, lo, hi, acc, cnt);                        \
     else                                                                                 \
-      paper ? loop_body<0, 1, T>(virial, s, lo, hi, acc, cnt)                            \
-            : loop_body<0, 0, T>(virial, s, lo, hi, acc, cnt);                           \
+      paper ? loop_body<0, 1, T, R>(virial, s, lo, hi, acc, cnt)                         \
+            : loop_body<0, 0, T, R>(virial, s, lo, hi, acc, cnt);                        \
   }
 
-    ASPHTRIBO_LOOP_FN(loop_base, , double)
-    ASPHTRIBO_LOOP_FN(loop_base_mixed, , float)
+    ASPHTRIBO_LOOP_FN(loop_base, , double, 1)
+    ASPHTRIBO_LOOP_FN(loop_base_mixed, , float, 1)
 #if defined(__x86_64__) && defined(__GNUC__)
 #define ASPHTRIBO_HAVE_X86_CLONES 1
-    ASPHTRIBO_LOOP_FN(loop_avx2, __attribute__((target("avx2,fma"))), double)
-    ASPHTRIBO_LOOP_FN(loop_avx2_mixed, __attribute__((target("avx2,fma"))), float)
-    ASPHTRIBO_LOOP_FN(loop_avx512, __attribute__((target("avx512f,avx2,fma"))), double)
-    // no AVX-512 float loop: 8 float lanes are one ymm, and compiled for AVX-512 (with
-    // prefer-vector-width=256, or GCC picks 16 lanes for the 8-lane loop and runs it all
-    // in the epilogue) it ran 1.4x slower than the AVX2 one on the development machine
-    // (doc/performance.md); an AVX-512 CPU runs precision mixed with the AVX2 loop
+    ASPHTRIBO_LOOP_FN(loop_avx2, __attribute__((target("avx2,fma"))), double, 1)
+    ASPHTRIBO_LOOP_FN(loop_avx2_mixed, __attribute__((target("avx2,fma"))), float, 1)
+    ASPHTRIBO_LOOP_FN(loop_avx512, __attribute__((target("avx512f,avx2,fma"))), double, 1)
+    // float on AVX-512: two i atoms per pass, 16 lanes, one zmm (the one-atom, 8-lane
+    // float loop built for AVX-512 ran 1.4x slower than the AVX2 one, doc/performance.md)
+    ASPHTRIBO_LOOP_FN(loop_avx512_mixed, __attribute__((target("avx512f,avx2,fma"))), float, 2)
 #endif
 
     struct Loops {
@@ -257,7 +256,7 @@ namespace pairkernel {
 #if defined(ASPHTRIBO_HAVE_X86_CLONES)
       __builtin_cpu_init();
       if (allowed("avx512") && __builtin_cpu_supports("avx512f"))
-        return {"avx512", "avx2", loop_avx512, loop_avx2_mixed};
+        return {"avx512", "avx512", loop_avx512, loop_avx512_mixed};
       if (allowed("avx2") && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
         return {"avx2", "avx2", loop_avx2, loop_avx2_mixed};
 #endif

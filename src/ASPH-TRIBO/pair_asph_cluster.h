@@ -56,7 +56,7 @@ namespace pairkernel {
   // in float (Setup::cdataf), the sums in double
   void run_cluster_loop(int newton, int paper, int virial, int mixed, const Setup &s, int lo,
                         int hi, double *acc, Counts &cnt);
-  // "avx512", "avx2" or "baseline": the loop of that precision (mixed: no AVX-512 loop)
+  // "avx512", "avx2" or "baseline": the loop of that precision
   const char *cluster_loop_isa(int mixed = 0);
 
 }    // namespace pairkernel

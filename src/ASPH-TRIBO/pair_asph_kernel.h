@@ -114,7 +114,11 @@ namespace pairkernel {
     int nlanes;              // W
   };
 
-  alignas(64) constexpr double LANE[W] = {0, 1, 2, 3, 4, 5, 6, 7};
+  // per lane of a pass (R = 1: lanes 0..W-1; R = 2: 2W lanes, the second W for the
+  // pass's second i atom): the j lane minus the i atom's offset in the pass, and that
+  // offset (the self pair's triangle and the i padding are tested with these)
+  alignas(64) constexpr double DLANE[2 * W] = {0, 1, 2, 3, 4, 5, 6, 7, -1, 0, 1, 2, 3, 4, 5, 6};
+  alignas(64) constexpr double IOFF[2 * W] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};
 
   struct Counts {
     double cut, kernel;
@@ -129,13 +133,25 @@ namespace pairkernel {
   // local clusters [lo, hi); NEWTON = newton_pair, PAPER = visc paper; VIRIAL: also
   // the per-pair virial (per-atom virial, or the global one without fdotr) into AV;
   // T: the per-pair arithmetic (double; float for precision mixed: the separations,
-  // the cutoff tests and the ghost rule stay in double, as do all the sums)
+  // the cutoff tests and the ghost rule stay in double, as do all the sums).
+  // R: i atoms per pass. R = 1: one i atom (its fields broadcast) against the W lanes
+  // of a j cluster. R = 2: two i atoms against the j cluster twice, 2W lanes, for
+  // float on AVX-512 (16 lanes fill a zmm; W = 16 clusters would fill fewer lanes
+  // within the cutoff); the i fields of each pass and the j fields are first laid out
+  // lane by lane, and the j sums of a j cluster's passes are folded into its W lanes
+  // at the end.
 
-  template <int NEWTON, int PAPER, bool VIRIAL, typename T = double>
+  template <int NEWTON, int PAPER, bool VIRIAL, typename T = double, int R = 1>
   inline __attribute__((always_inline)) void
   cluster_loop(const Setup &s, int lo, int hi, double *__restrict acc, Counts &cnt)
   {
+    static_assert(R == 1 || R == 2, "one or two i atoms per pass");
     constexpr int NA = VIRIAL ? NACC : AV;    // the accumulators this loop writes
+    constexpr int P = R * W;                  // lanes of a pass
+    constexpr int NP = W / R;                 // passes of one cluster A over one j cluster
+    // i field f of lane l: isrc[f * IS + l * IL] (R = 1: the block itself, one lane)
+    constexpr int IS = R > 1 ? P : W, IL = R > 1 ? 1 : 0;
+    constexpr int RX = R > 1 ? 1 : 0;         // the lane-by-lane copies exist (R > 1)
     const T aW = s.alpha_W, ec2 = s.etacut2, eps2 = s.eps2;
     const T aPi = s.alpha_Pi, bPi = s.beta_Pi;
     const T *const tdata = blocks<T>(s);
@@ -144,12 +160,23 @@ namespace pairkernel {
     // a selected 0/1/2, which the file's -fno-trapping-math lets GCC if-convert; 64-bit
     // integer counts would need a 64-bit integer select, which SSE2 lacks, so the
     // baseline loop would not be vectorised
-    double ncut = 0.0, nkernel = 0.0;
-    // viscous heating: an unconditional FP sum (masked lanes add exact zeros: gg = 0)
-    double qvisc = 0.0;
-    // the lane count from memory (= W): with the constant, GCC unrolls the lane loop
+    // viscous heating: an unconditional FP sum (masked lanes add exact zeros: gg = 0).
+    // The three sums are kept per lane, not as simd reductions: GCC reduces those
+    // across the lanes after every pass, in scalar adds (a fifth of the AVX-512 float
+    // loop's time)
+    alignas(64) double lsum[3][P];    // cut, kernel, visc
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < P; ++l) lsum[k][l] = 0.0;
+    // the lane count from memory (= P): with the constant, GCC unrolls the lane loop
     // completely before it would vectorise it (AVX2, SSE2)
-    const int nl = s.nlanes;
+    const int nl = s.nlanes * R;
+
+    // R > 1: the i fields of each pass, the j cluster's fields and its j sums, by lane
+    alignas(64) T iexp[RX ? NP : 1][RX ? NF : 1][RX ? P : 1];
+    alignas(64) double ixp[RX ? NP : 1][3][RX ? P : 1];
+    alignas(64) T jexp[RX ? NF : 1][RX ? P : 1];
+    alignas(64) double jxp[3][RX ? P : 1];
+    alignas(64) double jt[RX ? NA : 1][RX ? P : 1];
 
     for (int A = lo; A < hi; ++A) {
       const double *__restrict pa = s.cdata + (std::size_t) A * NF * W;
@@ -157,13 +184,22 @@ namespace pairkernel {
       const double *cutsqa = s.cutsq[s.ctype[A]];
       const int qb = s.first[A], qe = s.first[A + 1];
       const int na = s.nvalid[A];
+      const int npass = (na + R - 1) / R;
       // i-side sums of each atom of A, per lane: the atoms of A run over one j
       // cluster after the other, so each j block is read from memory once per A
       // (with the paper's kernel the j blocks of one atom do not fit in L2)
-      alignas(64) double ia[W][NA][W];
-      for (int a = 0; a < W; ++a)
+      alignas(64) double ia[NP][NA][P];
+      for (int p = 0; p < NP; ++p)
         for (int k = 0; k < NA; ++k)
-          for (int l = 0; l < W; ++l) ia[a][k][l] = 0.0;
+          for (int l = 0; l < P; ++l) ia[p][k][l] = 0.0;
+      if constexpr (R > 1)    // (atoms past na are the block's padding records)
+        for (int p = 0; p < NP; ++p)
+          for (int h = 0; h < R; ++h) {
+            for (int f = 0; f < NF; ++f)
+              for (int l = 0; l < W; ++l) iexp[p][f][h * W + l] = pat[f * W + R * p + h];
+            for (int k = 0; k < 3; ++k)
+              for (int l = 0; l < W; ++l) ixp[p][k][h * W + l] = pa[(X + k) * W + R * p + h];
+          }
 
       for (int q = qb; q < qe; ++q) {
         const int B = s.jc[q];
@@ -174,92 +210,107 @@ namespace pairkernel {
         const bool self = B == A, ghost = B >= s.nclocal;
         const bool rule = NEWTON && s.jrule[q];    // the per-lane rule for ghosts
         const double wcount = (NEWTON || !ghost) ? 2.0 : 1.0;
+        if constexpr (R > 1) {
+          for (int f = 0; f < NF; ++f)
+            for (int h = 0; h < R; ++h)
+              for (int l = 0; l < W; ++l) jexp[f][h * W + l] = pbt[f * W + l];
+          for (int k = 0; k < 3; ++k)
+            for (int h = 0; h < R; ++h)
+              for (int l = 0; l < W; ++l) jxp[k][h * W + l] = pb[(X + k) * W + l];
+          for (int k = 0; k < NA; ++k)
+            for (int l = 0; l < P; ++l) jt[k][l] = 0.0;
+        }
+        // j field f of lane l: jsrc[f * P + l]; coordinate k: jx[k * P + l]; j sum k:
+        // jdst[k * P + l]
+        const T *__restrict jsrc = R > 1 ? &jexp[0][0] : pbt;
+        const double *__restrict jx = R > 1 ? &jxp[0][0] : pb + X * W;
+        double *__restrict jdst = R > 1 ? &jt[0][0] : ab;
 
-        for (int a = 0; a < na; ++a) {
-          const double xi0 = pa[X * W + a], xi1 = pa[(X + 1) * W + a], xi2 = pa[(X + 2) * W + a];
-          const T vi0 = pat[V * W + a], vi1 = pat[(V + 1) * W + a], vi2 = pat[(V + 2) * W + a];
-          const T mi = pat[M * W + a], irhoi = pat[IRHO * W + a], ci = pat[C * W + a];
-          const T mrhoi = pat[MRHO * W + a], wni = pat[WN * W + a];
-          const T Mi0 = pat[GG * W + a], Mi1 = pat[(GG + 1) * W + a],
-                  Mi2 = pat[(GG + 2) * W + a], Mi3 = pat[(GG + 3) * W + a],
-                  Mi4 = pat[(GG + 4) * W + a], Mi5 = pat[(GG + 5) * W + a];
-          T Gi[9], sri[6];
-          for (int k = 0; k < 9; ++k) Gi[k] = pat[(G + k) * W + a];
-          for (int k = 0; k < 6; ++k) sri[k] = pat[(SR + k) * W + a];
-          double(&ib)[NA][W] = ia[a];
-          // the self pair's upper triangle, compared in doubles: an int lane test
-          // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
-          const double lmin = self ? a + 0.5 : -1.0;
-          // skip an i atom that no lane of B can reach (the bounding box is this
-          // step's), or, under the ghost rule, that lies above all of B in x
+        for (int p = 0; p < npass; ++p) {
+          const int a = R * p;    // the pass's first i atom
+          const T *__restrict isrc = R > 1 ? &iexp[p][0][0] : pat + a;
+          const double *__restrict ix = R > 1 ? &ixp[p][0][0] : pa + X * W + a;
+          // skip a pass whose i atoms no lane of B can reach (the bounding box is this
+          // step's), or, under the ghost rule, that lie above all of B in x
           {
             const double *bx = s.cbox + (std::size_t) 6 * B;
-            // (ternaries, not std::fmax: that is a call into libm here)
-            const double d0 = xi0 < bx[0] ? bx[0] - xi0 : (xi0 > bx[3] ? xi0 - bx[3] : 0.0);
-            const double d1 = xi1 < bx[1] ? bx[1] - xi1 : (xi1 > bx[4] ? xi1 - bx[4] : 0.0);
-            const double d2 = xi2 < bx[2] ? bx[2] - xi2 : (xi2 > bx[5] ? xi2 - bx[5] : 0.0);
-            if (!(d0 * d0 + d1 * d1 + d2 * d2 < cs)) continue;
-            if (rule && xi0 > bx[3]) continue;
+            bool reach = false;
+            for (int h = 0; h < R; ++h) {
+              const double xi0 = pa[X * W + a + h], xi1 = pa[(X + 1) * W + a + h],
+                           xi2 = pa[(X + 2) * W + a + h];
+              // (ternaries, not std::fmax: that is a call into libm here)
+              const double d0 = xi0 < bx[0] ? bx[0] - xi0 : (xi0 > bx[3] ? xi0 - bx[3] : 0.0);
+              const double d1 = xi1 < bx[1] ? bx[1] - xi1 : (xi1 > bx[4] ? xi1 - bx[4] : 0.0);
+              const double d2 = xi2 < bx[2] ? bx[2] - xi2 : (xi2 > bx[5] ? xi2 - bx[5] : 0.0);
+              reach = reach || (d0 * d0 + d1 * d1 + d2 * d2 < cs && !(rule && xi0 > bx[3]));
+            }
+            if (!reach) continue;
           }
+          double(&ib)[NA][P] = ia[p];
+          // the self pair's upper triangle, compared in doubles: an int lane test
+          // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
+          const double lmin = self ? a + 0.5 : -(double) W;
+          const double imax = na - a - 0.5;    // R > 1: lanes of an i atom past na are off
+          auto I = [isrc](int f, int l) -> T { return isrc[f * IS + l * IL]; };
+          auto J = [jsrc](int f, int l) -> T { return jsrc[f * P + l]; };
 
-#pragma omp simd reduction(+ : ncut, nkernel, qvisc)
+#pragma omp simd
           for (int l = 0; l < nl; ++l) {
-            const double xj0 = pb[X * W + l], xj1 = pb[(X + 1) * W + l], xj2 = pb[(X + 2) * W + l];
+            const double xi0 = ix[l * IL], xi1 = ix[IS + l * IL], xi2 = ix[2 * IS + l * IL];
+            const double xj0 = jx[l], xj1 = jx[P + l], xj2 = jx[2 * P + l];
             const double x0 = xi0 - xj0, x1 = xi1 - xj1, x2 = xi2 - xj2;
             const double rsq = x0 * x0 + x1 * x1 + x2 * x2;
             // bitwise & and |, not && and ||: no branches in the loop body
             const bool above =
                 (xj0 > xi0) | ((xj0 == xi0) & ((xj1 > xi1) | ((xj1 == xi1) & (xj2 >= xi2))));
-            const bool m = (rsq < cs) & (LANE[l] > lmin) & (!rule | above);
+            const bool m = (rsq < cs) & (DLANE[l] > lmin) & (!rule | above) &
+                (R == 1 || IOFF[l] < imax);
             const T y0 = x0, y1 = x1, y2 = x2;    // the separation in T
             // |G r|^2 and G^T G r, both sides
-            const T mi0 = Mi0 * y0 + Mi3 * y1 + Mi4 * y2;
-            const T mi1 = Mi3 * y0 + Mi1 * y1 + Mi5 * y2;
-            const T mi2 = Mi4 * y0 + Mi5 * y1 + Mi2 * y2;
+            const T mi0 = I(GG, l) * y0 + I(GG + 3, l) * y1 + I(GG + 4, l) * y2;
+            const T mi1 = I(GG + 3, l) * y0 + I(GG + 1, l) * y1 + I(GG + 5, l) * y2;
+            const T mi2 = I(GG + 4, l) * y0 + I(GG + 5, l) * y1 + I(GG + 2, l) * y2;
             const T e2i = y0 * mi0 + y1 * mi1 + y2 * mi2;
-            const T *mj = pbt + GG * W;
-            const T mj0 = mj[l] * y0 + mj[3 * W + l] * y1 + mj[4 * W + l] * y2;
-            const T mj1 = mj[3 * W + l] * y0 + mj[W + l] * y1 + mj[5 * W + l] * y2;
-            const T mj2 = mj[4 * W + l] * y0 + mj[5 * W + l] * y1 + mj[2 * W + l] * y2;
+            const T mj0 = J(GG, l) * y0 + J(GG + 3, l) * y1 + J(GG + 4, l) * y2;
+            const T mj1 = J(GG + 3, l) * y0 + J(GG + 1, l) * y1 + J(GG + 5, l) * y2;
+            const T mj2 = J(GG + 4, l) * y0 + J(GG + 5, l) * y1 + J(GG + 2, l) * y2;
             const T e2j = y0 * mj0 + y1 * mj1 + y2 * mj2;
             const bool ini = m & (e2i <= ec2), inj = m & (e2j <= ec2);    // ordered: SSE2 has no vector "unordered >="
-            ncut += m ? wcount : 0.0;
-            nkernel += (ini | inj) ? wcount : 0.0;
+            lsum[0][l] += m ? wcount : 0.0;
+            lsum[1][l] += (ini | inj) ? wcount : 0.0;
             // gradW = -4 alpha W |eta|^2 G^T G r on each side (kernel_side of asph_math.h)
-            const T ei = T(-4.0) * aW * wni * math::exp_nonpos(-aW * e2i * e2i) * e2i;
-            const T ej =
-                T(-4.0) * aW * pbt[WN * W + l] * math::exp_nonpos(-aW * e2j * e2j) * e2j;
+            const T ei = T(-4.0) * aW * I(WN, l) * math::exp_nonpos(-aW * e2i * e2i) * e2i;
+            const T ej = T(-4.0) * aW * J(WN, l) * math::exp_nonpos(-aW * e2j * e2j) * e2j;
             const T wi = ini ? ei : T(0.0), wj = inj ? ej : T(0.0);
             const T gg0 = T(0.5) * (wi * mi0 + wj * mj0);
             const T gg1 = T(0.5) * (wi * mi1 + wj * mj1);
             const T gg2 = T(0.5) * (wi * mi2 + wj * mj2);
-            const T w0 = vi0 - pbt[V * W + l], w1 = vi1 - pbt[(V + 1) * W + l],
-                    w2 = vi2 - pbt[(V + 2) * W + l];
-            const T mjm = pbt[M * W + l], irhoj = pbt[IRHO * W + l];
+            const T w0 = I(V, l) - J(V, l), w1 = I(V + 1, l) - J(V + 1, l),
+                    w2 = I(V + 2, l) - J(V + 2, l);
+            const T mi = I(M, l), mjm = J(M, l), irhoi = I(IRHO, l), irhoj = J(IRHO, l);
+            const T mrhoi = I(MRHO, l);
             const T vg = w0 * gg0 + w1 * gg1 + w2 * gg2;
             // eq. 12 (visc_Pi_pair / visc_Pi_pair_dissipative of asph_math.h)
             const T vs = PAPER ? w0 * y0 + w1 * y1 + w2 * y2 : vg;
-            const T *g = pbt + G * W;
-            const T vei = w0 * (Gi[0] * y0 + Gi[1] * y1 + Gi[2] * y2) +
-                w1 * (Gi[3] * y0 + Gi[4] * y1 + Gi[5] * y2) +
-                w2 * (Gi[6] * y0 + Gi[7] * y1 + Gi[8] * y2);
-            const T vej = w0 * (g[l] * y0 + g[W + l] * y1 + g[2 * W + l] * y2) +
-                w1 * (g[3 * W + l] * y0 + g[4 * W + l] * y1 + g[5 * W + l] * y2) +
-                w2 * (g[6 * W + l] * y0 + g[7 * W + l] * y1 + g[8 * W + l] * y2);
+            const T vei = w0 * (I(G, l) * y0 + I(G + 1, l) * y1 + I(G + 2, l) * y2) +
+                w1 * (I(G + 3, l) * y0 + I(G + 4, l) * y1 + I(G + 5, l) * y2) +
+                w2 * (I(G + 6, l) * y0 + I(G + 7, l) * y1 + I(G + 8, l) * y2);
+            const T vej = w0 * (J(G, l) * y0 + J(G + 1, l) * y1 + J(G + 2, l) * y2) +
+                w1 * (J(G + 3, l) * y0 + J(G + 4, l) * y1 + J(G + 5, l) * y2) +
+                w2 * (J(G + 6, l) * y0 + J(G + 7, l) * y1 + J(G + 8, l) * y2);
             // mu = v.eta / (|eta|^2 + eps^2) on both sides with one division
             const T di = e2i + eps2, dj = e2j + eps2, dij = T(1.0) / (di * dj);
             T mui = vei * dj * dij, muj = vej * di * dij;
             if (!PAPER) mui = -std::fabs(mui), muj = -std::fabs(muj);
-            const T cij = T(0.5) * (ci + pbt[C * W + l]);
+            const T cij = T(0.5) * (I(C, l) + J(C, l));
             const T Pv = T(0.5) * ((-aPi * cij * mui + bPi * mui * mui) * irhoi +
                                    (-aPi * cij * muj + bPi * muj * muj) * irhoj);
             const T Pi = (PAPER ? vs < T(0.0) : vs > T(0.0)) ? Pv : T(0.0);
             // A = sr_i + sr_j - Pi I (symmetric), Ag = A g
-            const T *srj = pbt + SR * W;
-            const T Axx = sri[0] + srj[l] - Pi, Ayy = sri[1] + srj[W + l] - Pi,
-                    Azz = sri[2] + srj[2 * W + l] - Pi;
-            const T Axy = sri[3] + srj[3 * W + l], Axz = sri[4] + srj[4 * W + l],
-                    Ayz = sri[5] + srj[5 * W + l];
+            const T Axx = I(SR, l) + J(SR, l) - Pi, Ayy = I(SR + 1, l) + J(SR + 1, l) - Pi,
+                    Azz = I(SR + 2, l) + J(SR + 2, l) - Pi;
+            const T Axy = I(SR + 3, l) + J(SR + 3, l), Axz = I(SR + 4, l) + J(SR + 4, l),
+                    Ayz = I(SR + 5, l) + J(SR + 5, l);
             const T Ag0 = Axx * gg0 + Axy * gg1 + Axz * gg2;
             const T Ag1 = Axy * gg0 + Ayy * gg1 + Ayz * gg2;
             const T Ag2 = Axz * gg0 + Ayz * gg1 + Azz * gg2;
@@ -272,7 +323,7 @@ namespace pairkernel {
             ib[AF + 2][l] += (MIX ? mi * mjm : mjm) * Ag2;
             ib[ADRHO][l] += mjm * vg;
             ib[ADU][l] += T(-0.5) * mjm * vAg;
-            const T cL = -pbt[MRHO * W + l];
+            const T cL = -J(MRHO, l);
             ib[AL][l] += cL * w0 * gg0, ib[AL + 1][l] += cL * w0 * gg1;
             ib[AL + 2][l] += cL * w0 * gg2, ib[AL + 3][l] += cL * w1 * gg0;
             ib[AL + 4][l] += cL * w1 * gg1, ib[AL + 5][l] += cL * w1 * gg2;
@@ -284,18 +335,19 @@ namespace pairkernel {
             const T jw = (NEWTON || !ghost) ? T(1.0) : T(0.0);
             // viscous heating of the pair, m_i du_i + m_j du_j from the Pi term alone:
             // mm Pi vg / 2 on each side (the j side only where this rank adds it)
-            qvisc += (T(0.5) + T(0.5) * jw) * mm * Pi * vg;
-            ab[AF * W + l] -= jw * mm * Ag0;
-            ab[(AF + 1) * W + l] -= jw * mm * Ag1;
-            ab[(AF + 2) * W + l] -= jw * mm * Ag2;
-            ab[ADRHO * W + l] += jw * mi * vg;
-            ab[ADU * W + l] += jw * T(-0.5) * mi * vAg;
+            lsum[2][l] += (T(0.5) + T(0.5) * jw) * mm * Pi * vg;
+            double *__restrict jd = jdst + l;
+            jd[AF * P] -= jw * mm * Ag0;
+            jd[(AF + 1) * P] -= jw * mm * Ag1;
+            jd[(AF + 2) * P] -= jw * mm * Ag2;
+            jd[ADRHO * P] += jw * mi * vg;
+            jd[ADU * P] += jw * T(-0.5) * mi * vAg;
             const T c0 = -jw * mrhoi * w0, c1 = -jw * mrhoi * w1, c2 = -jw * mrhoi * w2;
-            ab[AL * W + l] += c0 * gg0, ab[(AL + 1) * W + l] += c0 * gg1;
-            ab[(AL + 2) * W + l] += c0 * gg2, ab[(AL + 3) * W + l] += c1 * gg0;
-            ab[(AL + 4) * W + l] += c1 * gg1, ab[(AL + 5) * W + l] += c1 * gg2;
-            ab[(AL + 6) * W + l] += c2 * gg0, ab[(AL + 7) * W + l] += c2 * gg1;
-            ab[(AL + 8) * W + l] += c2 * gg2;
+            jd[AL * P] += c0 * gg0, jd[(AL + 1) * P] += c0 * gg1;
+            jd[(AL + 2) * P] += c0 * gg2, jd[(AL + 3) * P] += c1 * gg0;
+            jd[(AL + 4) * P] += c1 * gg1, jd[(AL + 5) * P] += c1 * gg2;
+            jd[(AL + 6) * P] += c2 * gg0, jd[(AL + 7) * P] += c2 * gg1;
+            jd[(AL + 8) * P] += c2 * gg2;
             if constexpr (VIRIAL) {
               // r (x) f of the pair, f = m_i m_j Ag on i; half to each side (the i side
               // times m_i below), the j side where this rank adds it (ev_tally_xyz)
@@ -304,28 +356,35 @@ namespace pairkernel {
               const T hi_ = T(0.5) * mjm, hj = T(0.5) * jw * mm;
               ib[AV][l] += hi_ * v0, ib[AV + 1][l] += hi_ * v1, ib[AV + 2][l] += hi_ * v2;
               ib[AV + 3][l] += hi_ * v3, ib[AV + 4][l] += hi_ * v4, ib[AV + 5][l] += hi_ * v5;
-              ab[AV * W + l] += hj * v0, ab[(AV + 1) * W + l] += hj * v1;
-              ab[(AV + 2) * W + l] += hj * v2, ab[(AV + 3) * W + l] += hj * v3;
-              ab[(AV + 4) * W + l] += hj * v4, ab[(AV + 5) * W + l] += hj * v5;
+              jd[AV * P] += hj * v0, jd[(AV + 1) * P] += hj * v1;
+              jd[(AV + 2) * P] += hj * v2, jd[(AV + 3) * P] += hj * v3;
+              jd[(AV + 4) * P] += hj * v4, jd[(AV + 5) * P] += hj * v5;
             }
           }
         }
+        if constexpr (R > 1)    // the j sums of the passes into the cluster's lanes
+          for (int k = 0; k < NA; ++k)
+            for (int l = 0; l < W; ++l) ab[k * W + l] += jt[k][l] + jt[k][W + l];
       }
       // the i side, summed over the lanes (force = m a: init_style insists on units
       // where ftm2v = 1)
       double *ai = acc + (std::size_t) A * NACC * W;
       for (int a = 0; a < na; ++a) {
         const double mi = pa[M * W + a];
+        const int p = a / R, h = a % R;
         for (int k = 0; k < NA; ++k) {
           double sum = 0.0;
-          for (int l = 0; l < W; ++l) sum += ia[a][k][l];
+          for (int l = 0; l < W; ++l) sum += ia[p][k][h * W + l];
           ai[k * W + a] += ((k < ADRHO && !MIX) || k >= AV ? mi : 1.0) * sum;
         }
       }
     }
-    cnt.cut += ncut;
-    cnt.kernel += nkernel;
-    cnt.visc += qvisc;
+    double sum[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < P; ++l) sum[k] += lsum[k][l];
+    cnt.cut += sum[0];
+    cnt.kernel += sum[1];
+    cnt.visc += sum[2];
   }
 
 }    // namespace pairkernel

@@ -193,10 +193,12 @@ void expect_close(const std::vector<double> &got, const std::vector<double> &wan
                                 << " (loop " << pk::cluster_loop_isa() << ")";
 }
 
-void compare(bool paper)
+// 6 x 5 x 4 atoms: 15 clusters of 8, the cutoff (2.5) cuts through clusters; 7 x 5 x 3:
+// 13 clusters of 8 and one of a single atom (padding lanes on both sides of a pair, and
+// the odd atom of the float AVX-512 loop's two-atom passes)
+void compare(bool paper, int nx = 6, int ny = 5, int nz = 4)
 {
-  // 6 x 5 x 4 atoms: 15 clusters of 8, the cutoff (2.5) cuts through clusters
-  const Atoms a = make_atoms(6, 5, 4, paper ? 11u : 12u);
+  const Atoms a = make_atoms(nx, ny, nz, paper ? 11u : 12u);
   const Rates want = reference(a, 2.5, paper);
   const Rates got = cluster_loop(a, 2.5, paper, true);
   expect_close(got.f, want.f, "f");
@@ -214,9 +216,9 @@ void compare(bool paper)
 }    // namespace
 
 // precision mixed: the per-pair arithmetic in float, the sums in double
-void compare_mixed(bool paper)
+void compare_mixed(bool paper, int nx = 6, int ny = 5, int nz = 4)
 {
-  const Atoms a = make_atoms(6, 5, 4, paper ? 21u : 22u);
+  const Atoms a = make_atoms(nx, ny, nz, paper ? 21u : 22u);
   const Rates want = reference(a, 2.5, paper);
   const Rates got = cluster_loop(a, 2.5, paper, true, true);
   // float's 6e-8 per operation, a few hundred operations and sums of 100 pairs
@@ -242,6 +244,7 @@ void compare_mixed(bool paper)
 // float block packed wrongly, and momentum no longer conserved pair by pair.
 TEST(ClusterLoop, MixedPrecisionWithinFloatRoundOff) { compare_mixed(false); }
 TEST(ClusterLoop, MixedPrecisionPaperViscosity) { compare_mixed(true); }
+TEST(ClusterLoop, MixedPrecisionPartialCluster) { compare_mixed(false, 7, 5, 3); }
 
 // Catches: any term of the vector loop (kernel gradient, viscosity, stress tensor,
 // velocity gradient, the j side, the virial) differing from the Eigen reference, a
@@ -249,3 +252,4 @@ TEST(ClusterLoop, MixedPrecisionPaperViscosity) { compare_mixed(true); }
 // vectorises the loop wrongly for the target (the cross test runs this on aarch64).
 TEST(ClusterLoop, MatchesDirectSumDissipative) { compare(false); }
 TEST(ClusterLoop, MatchesDirectSumPaperViscosity) { compare(true); }
+TEST(ClusterLoop, MatchesDirectSumPartialCluster) { compare(false, 7, 5, 3); }
