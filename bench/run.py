@@ -302,7 +302,7 @@ PAPER_REPS = None    # --paper-reps
 
 
 def bench_paper(lmp, plugin, work, quick, reps, extra=()):
-    """extra: (ISA or None, precision) of more 2-rank cases"""
+    """extra: (ISA or None, precision) of more 2-thread cases"""
     base = paper_data(work, quick)
     steps = 3 if quick else 2
     reps = reps if quick else (PAPER_REPS or 1)    # the paper-size runs are long
@@ -313,7 +313,7 @@ def bench_paper(lmp, plugin, work, quick, reps, extra=()):
              ("2 threads", 1, 2, False, one_l), (vir_l, 1, 1, True, vir_l),
              ("2 threads, per-atom virial", 1, 2, True, vir_l)]
     # (label: the ISA of the loop and the precision, after "|")
-    cases += [("2 ranks, %s|%s" % (i or "widest", p), 2, 1, False, "2 ranks")
+    cases += [("2 threads, %s|%s" % (i or "widest", p), 1, 2, False, "2 threads")
               for i, p in extra]
     res = {}
     for rep in range(reps):
@@ -361,9 +361,10 @@ def bench_paper(lmp, plugin, work, quick, reps, extra=()):
           "work: a lower bound.)")
     nsteps = 0.8 / one["dt"]
     print("\nCFL dt of fix asph (cfl 0.3): %.4g us; 0.8 us of sliding = %.0f steps: "
-          "projected %.1f h on 1 core, %.1f h on 2 ranks (at the rates above)" %
-          (one["dt"], nsteps, nsteps * one["step"] / 3600,
-           nsteps * res["2 ranks"]["step"] / 3600))
+          "projected %.1f h on 1 core, %.1f h on 2 ranks, %.1f h on 2 threads (at the "
+          "rates above)" % (one["dt"], nsteps, nsteps * one["step"] / 3600,
+                            nsteps * res["2 ranks"]["step"] / 3600,
+                            nsteps * res["2 threads"]["step"] / 3600))
     for label, np_, _, _, _ in cases:
         if "|" in label:
             print("  %s: %.1f h" % (label, nsteps * res[label]["step"] / 3600))
@@ -387,7 +388,7 @@ def main():
     ap.add_argument("--paper-reps", type=int,
                     help="interleaved reps of the paper-size cases (default 1)")
     ap.add_argument("--paper-isa", action="store_true",
-                    help="the paper-size system on 2 ranks with each --isa loop too")
+                    help="the paper-size system on 2 threads with each --isa loop too")
     ap.add_argument("--mixed", action="store_true",
                     help="also the rows of pair asph with precision mixed, for the widest "
                     "ISA and each of --isa")
