@@ -7,7 +7,8 @@
    are grouped into clusters of W spatially close atoms of one type
    (pair_asph_cluster.h); a cluster's per-atom records are stored field by field
    (structure of arrays, W lanes per field), so one i atom against one j cluster
-   is one pass of W lanes with contiguous loads and no gathers, and the j-side
+   is one pass of W lanes with contiguous loads and no gathers (two i atoms, 2W
+   lanes, in the float loop for AVX-512: cluster_loop's R), and the j-side
    sums of a cluster pair are contiguous vector adds. The physics tests
    (unittest/physics) pin it against the reference pair sum; doc/performance.md
    says what it costs.
