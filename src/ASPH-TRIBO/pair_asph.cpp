@@ -393,7 +393,7 @@ void PairASPH::report(const double *semi_axis)
                  "pair_style asph: {:.0f} cluster pairs of {} atoms, {:.1f}% of the lanes "
                  "evaluated hold a pair within the cutoff; vector loop: {}, precision {}\n",
                  all[4], pk::W, all[3] > 0.0 ? 100.0 * 0.5 * all[0] / all[3] : 0.0,
-                 pk::cluster_loop_isa(par.precision == pp::PRECISION_MIXED),
+                 pk::cluster_loop_isa(),
                  par.precision == pp::PRECISION_MIXED ? "mixed" : "double");
   for (int i = 1; i <= ntypes; ++i)
     for (int j = i; j <= ntypes; ++j) {

@@ -243,7 +243,7 @@ namespace pairkernel {
 #endif
 
     struct Loops {
-      const char *name, *mixed_name;
+      const char *name;    // the ISA, the same for both precisions
       LoopFn dbl, mixed;
     };
 
@@ -256,11 +256,11 @@ namespace pairkernel {
 #if defined(ASPHTRIBO_HAVE_X86_CLONES)
       __builtin_cpu_init();
       if (allowed("avx512") && __builtin_cpu_supports("avx512f"))
-        return {"avx512", "avx512", loop_avx512, loop_avx512_mixed};
+        return {"avx512", loop_avx512, loop_avx512_mixed};
       if (allowed("avx2") && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-        return {"avx2", "avx2", loop_avx2, loop_avx2_mixed};
+        return {"avx2", loop_avx2, loop_avx2_mixed};
 #endif
-      return {"baseline", "baseline", loop_base, loop_base_mixed};
+      return {"baseline", loop_base, loop_base_mixed};
     }
 
     const Loops loops = pick_loop();
@@ -273,7 +273,7 @@ namespace pairkernel {
     (mixed ? loops.mixed : loops.dbl)(newton, paper, virial, s, lo, hi, acc, cnt);
   }
 
-  const char *cluster_loop_isa(int mixed) { return mixed ? loops.mixed_name : loops.name; }
+  const char *cluster_loop_isa() { return loops.name; }
 
 }    // namespace pairkernel
 }    // namespace asphtribo

@@ -56,8 +56,7 @@ namespace pairkernel {
   // in float (Setup::cdataf), the sums in double
   void run_cluster_loop(int newton, int paper, int virial, int mixed, const Setup &s, int lo,
                         int hi, double *acc, Counts &cnt);
-  // "avx512", "avx2" or "baseline": the loop of that precision
-  const char *cluster_loop_isa(int mixed = 0);
+  const char *cluster_loop_isa();    // "avx512", "avx2" or "baseline" (both precisions)
 
 }    // namespace pairkernel
 }    // namespace asphtribo

@@ -21,20 +21,26 @@ template <typename T> double ulps(T got, double want)
   return std::fabs((double) got - want) / ulp;
 }
 
+// the largest error over random points of [lo, 0] and of the kernel's [-14, 0]
+template <typename T> double worst_ulps(unsigned seed, T lo)
+{
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<T> wide(lo, T(0)), kernel(T(-14), T(0));
+  double worst = 0.0;
+  for (int n = 0; n < 400000; ++n) {
+    const T x = n % 2 ? wide(gen) : kernel(gen);
+    worst = std::fmax(worst, ulps(exp_nonpos(x), std::exp((double) x)));
+  }
+  return worst;
+}
+
 }    // namespace
 
 // Catches a wrong polynomial coefficient, a missing low part of ln 2, or a rounding
 // of k that leaves |r| > ln2/2 (each gives errors of many ulp somewhere in the range).
 TEST(VectorExp, WithinThreeUlpOnTheWholeRange)
 {
-  std::mt19937_64 gen(12345);
-  std::uniform_real_distribution<double> wide(-708.0, 0.0), kernel(-14.0, 0.0);
-  double worst = 0.0;
-  for (int n = 0; n < 400000; ++n) {
-    const double x = n % 2 ? wide(gen) : kernel(gen);
-    worst = std::fmax(worst, ulps(exp_nonpos(x), std::exp(x)));
-  }
-  EXPECT_LE(worst, 3.0);
+  EXPECT_LE(worst_ulps(12345u, -708.0), 3.0);
 }
 
 // Catches an off-by-one in the exponent bias (2^(k+1) or 2^(k-1): a factor 2) and a
@@ -72,14 +78,7 @@ TEST(VectorExp, VectorisedLoopEqualsScalarCalls)
 // rounding of k that leaves |r| > ln2/2, and a wrong float exponent bias.
 TEST(VectorExpFloat, WithinTwoUlpOnTheWholeRange)
 {
-  std::mt19937_64 gen(54321);
-  std::uniform_real_distribution<float> wide(-87.0f, 0.0f), kernel(-14.0f, 0.0f);
-  double worst = 0.0;
-  for (int n = 0; n < 400000; ++n) {
-    const float x = n % 2 ? wide(gen) : kernel(gen);
-    worst = std::fmax(worst, ulps(exp_nonpos(x), std::exp((double) x)));
-  }
-  EXPECT_LE(worst, 2.0);
+  EXPECT_LE(worst_ulps(54321u, -87.0f), 2.0);
   EXPECT_EQ(exp_nonpos(0.0f), 1.0f);
   for (int k = 1; k <= 125; ++k) {    // near 2^-k: every exponent the bias makes
     const float x = -k * 0.693147180559945f;
