@@ -50,6 +50,17 @@ if(ASPHTRIBO_NATIVE)
   target_compile_options(asphtribo_objs PRIVATE -march=native)
 endif()
 
+# the pair loop alone, timed without LAMMPS (bench/loop_bench.py; built on request only:
+# cmake --build BUILD --target asph_loop_bench)
+add_executable(asph_loop_bench EXCLUDE_FROM_ALL bench/loop_bench.cpp
+               src/ASPH-TRIBO/pair_asph_cluster.cpp)
+target_include_directories(asph_loop_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO)
+target_link_libraries(asph_loop_bench PRIVATE Eigen3::Eigen)
+target_compile_options(asph_loop_bench PRIVATE -Wall -Wextra -fopenmp-simd)
+if(ASPHTRIBO_NATIVE)
+  target_compile_options(asph_loop_bench PRIVATE -march=native)
+endif()
+
 # plugin: links no liblammps (nor MPI); takes both from the host process
 add_library(asphtriboplugin MODULE src/ASPH-TRIBO/asphtribo_plugin.cpp)
 target_link_libraries(asphtriboplugin PRIVATE asphtribo_objs ${CMAKE_DL_LIBS})

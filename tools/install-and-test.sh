@@ -31,6 +31,10 @@ for v in $versions; do
       cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
       cmake --build "$build" -j "$(nproc)"
       (cd "$build" && ctest --output-on-failure -j 2) || status=1
+      # the loop benchmark (bench/loop_bench.py) is built on request only: that it builds
+      # and runs (not how fast; LAMMPS-free, so once)
+      { cmake --build "$build" --target asph_loop_bench -j "$(nproc)" &&
+        "$build/asph_loop_bench" 4 mixed 1; } || status=1
       ;;
     2025)
       echo "install-and-test: === LAMMPS 4 Feb 2025 (Debian 13's source) in $build/asphtribo-4Feb2025 ==="

@@ -198,7 +198,6 @@ namespace pairkernel {
     s.cbox = box.data();
     s.cutsq = cutsq;
     s.nclocal = nclocal;
-    s.nlanes = W;
     return s;
   }
 

@@ -112,7 +112,6 @@ namespace pairkernel {
     const double *cbox;      // per cluster: bounding box of this step, lo xyz, hi xyz
     double **cutsq;
     int nclocal;             // clusters [0, nclocal) hold owned atoms
-    int nlanes;              // W
   };
 
   // per lane of a pass (R = 1: lanes 0..W-1; R = 2: 2W lanes, the second W for the
@@ -168,9 +167,11 @@ namespace pairkernel {
     alignas(64) double lsum[3][P];    // cut, kernel, visc
     for (int k = 0; k < 3; ++k)
       for (int l = 0; l < P; ++l) lsum[k][l] = 0.0;
-    // the lane count from memory (= P): with the constant, GCC unrolls the lane loop
-    // completely before it would vectorise it (AVX2, SSE2)
-    const int nl = s.nlanes * R;
+    // the lane count as a constant: GCC 12 vectorises the lane loop of every instance
+    // (one zmm per field on AVX-512; two ymm, which it interleaves, on AVX2: 1.13x against
+    // the count read from memory, which an older form of this loop needed to stop GCC
+    // from unrolling it completely first; doc/performance.md section 5)
+    constexpr int nl = P;
 
     // R > 1: the i fields of each pass, the j cluster's fields and its j sums, by lane
     alignas(64) T iexp[RX ? NP : 1][RX ? NF : 1][RX ? P : 1];

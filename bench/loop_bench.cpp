@@ -1,0 +1,135 @@
+// The pair loop of pair_style asph alone (pair_asph_kernel.h over the cluster list of
+// pair_asph_cluster.cpp), without LAMMPS: section 1's slab of doc/performance.md (the CG
+// alpha-SiO2 lattice, 40 x 40 x 10 particles, G = (0.2, 0.2, 0.05)/um), not periodic,
+// one thread. It times the loop call alone, min over the reps, and counts the passes
+// that run (an i atom against a j cluster whose box it reaches), so that the cost per
+// pass and the share of lanes in those passes that hold a pair are known. Much quieter
+// than a LAMMPS run, so that two builds of the loop can be told apart
+// (bench/loop_bench.py interleaves them).
+//
+//   asph_loop_bench [CUT_UM [PRECISION [REPS]]]   PRECISION: double | mixed
+//   ASPHTRIBO_ISA=avx512|avx2|baseline picks the loop, as for pair_style asph.
+
+#include "asph_math.h"
+#include "pair_asph_cluster.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <vector>
+
+namespace am = asphtribo::math;
+namespace pk = asphtribo::pairkernel;
+
+int main(int argc, char **argv)
+{
+  const double cut = argc > 1 ? std::atof(argv[1]) : 8.0;
+  const bool mixed = argc > 2 && !std::strcmp(argv[2], "mixed");
+  if (argc > 2 && !mixed && std::strcmp(argv[2], "double")) {
+    std::fprintf(stderr, "asph_loop_bench: precision must be double or mixed, not %s\n", argv[2]);
+    return 2;
+  }
+  const int reps = argc > 3 ? std::atoi(argv[3]) : 5;
+  if (!(cut > 0.0) || reps < 1) {
+    std::fprintf(stderr, "usage: asph_loop_bench [CUT_UM > 0 [double|mixed [REPS >= 1]]]\n");
+    return 2;
+  }
+
+  // the lattice of bench/run.py (orthogonal cell 0.7374 x 1.4748 x 0.7373 um, 2 sites)
+  const int nx = 40, ny = 40, nz = 10;
+  const double LA = 0.7374, LC = 0.7373, MASS = 1.061, RHO = 2.648;
+  std::mt19937 gen(12);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> x, v;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k) {
+        x.insert(x.end(), {i * LA + 0.5 * LA * (j % 2), j * LA, k * LC});
+        // random velocities up to 1 um/us = 1 m/s, so that the viscosity branch is taken
+        // by about half the pairs
+        for (int d = 0; d < 3; ++d) v.push_back(U(gen));
+      }
+  const int n = (int) x.size() / 3;
+  const double g[9] = {0.2, 0, 0, 0, 0.2, 0, 0, 0, 0.05};
+  const am::KernelParams kp = am::kernel_params(0.1);
+
+  std::vector<const double *> xp(n);
+  for (int i = 0; i < n; ++i) xp[i] = &x[3 * i];
+  std::vector<int> type(n, 1);
+  int typeflag[2] = {0, 1}, inter_row[2] = {0, 1}, *interact[2] = {inter_row, inter_row};
+  double cut_row[2] = {0.0, cut}, cutsq_row[2] = {0.0, cut * cut};
+  const double *cutp[2] = {cut_row, cut_row};
+  double *cutsq[2] = {cutsq_row, cutsq_row};
+  pk::ClusterList cl;
+  cl.build(xp.data(), type.data(), n, n, typeflag, interact, cutp, 0.3, 1);
+
+  // the blocks: sigma/rho^2 compressive with some shear, c, rho and m the same for all
+  std::vector<double> cdata((std::size_t) cl.nclus * pk::NF * pk::W);
+  std::vector<float> cdataf(cdata.size());
+  for (int c = 0; c < cl.nclus; ++c) {
+    double *blk = &cdata[(std::size_t) c * pk::NF * pk::W];
+    double *bx = &cl.box[(std::size_t) 6 * c];
+    for (int l = 0; l < pk::W; ++l) {
+      const int i = cl.perm[(std::size_t) c * pk::W + l];
+      if (i < 0) {
+        pk::pack_pad(blk, l);
+        continue;
+      }
+      const double sr[6] = {-1e3 * (1 + 0.1 * U(gen)), -1e3, -1e3, 10 * U(gen), 10 * U(gen),
+                            10 * U(gen)};
+      pk::pack_atom(blk, l, &x[3 * i], &v[3 * i], g, kp.norm * 0.2 * 0.2 * 0.05, sr, 4.0, RHO,
+                    MASS);
+      for (int d = 0; d < 3; ++d) {
+        bx[d] = l ? std::min(bx[d], x[3 * i + d]) : x[3 * i + d];
+        bx[3 + d] = l ? std::max(bx[3 + d], x[3 * i + d]) : x[3 * i + d];
+      }
+    }
+    pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::W]);
+  }
+  const pk::Setup s = cl.setup(kp.alpha_W, kp.eta_cut, 2.0, 5.0, 0.01, cdata.data(),
+                               cdataf.data(), cutsq);
+
+  // the passes listed and the passes run (the loop's skip test, done here in scalar)
+  long listed = 0, run = 0;
+  for (int A = 0; A < cl.nclocal; ++A)
+    for (int q = cl.first[A]; q < cl.first[A + 1]; ++q) {
+      const double *bx = &cl.box[(std::size_t) 6 * cl.jc[q]];
+      for (int a = 0; a < cl.nvalid[A]; ++a) {
+        double d2 = 0.0;
+        for (int k = 0; k < 3; ++k) {
+          const double xi = cdata[pk::at(A, pk::X + k, a)];
+          const double d = xi < bx[k] ? bx[k] - xi : (xi > bx[3 + k] ? xi - bx[3 + k] : 0.0);
+          d2 += d * d;
+        }
+        ++listed;
+        run += d2 < cut * cut;
+      }
+    }
+
+  std::vector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::W);
+  double best = 1e30;
+  pk::Counts cnt{};
+  for (int r = 0; r < reps; ++r) {
+    std::fill(acc.begin(), acc.end(), 0.0);
+    cnt = {0.0, 0.0, 0.0};
+    const auto t0 = std::chrono::steady_clock::now();
+    pk::run_cluster_loop(1, 0, 0, mixed, s, 0, cl.nclocal, acc.data(), cnt);
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const double pairs = 0.5 * cnt.cut;
+  double fsum[3] = {0.0, 0.0, 0.0};    // momentum: every pair adds +f and -f
+  for (int c = 0; c < cl.nclus; ++c)
+    for (int l = 0; l < cl.nvalid[c]; ++l)
+      for (int d = 0; d < 3; ++d) fsum[d] += acc[pk::acc_at(c, pk::AF + d, l)];
+  std::printf("loop %s precision %s cut %g um: %d atoms, %.0f pairs, %ld of %ld passes run "
+              "(%.3f), lanes of those holding a pair %.3f\n",
+              pk::cluster_loop_isa(), mixed ? "mixed" : "double", cut, n, pairs, run, listed,
+              (double) run / listed, pairs / (pk::W * (double) run));
+  std::printf("time %.4f s (min of %d)  %.2f ns per pass run  %.3f ns per pair  "
+              "sum of f %.2e %.2e %.2e\n",
+              best, reps, 1e9 * best / run, 1e9 * best / pairs, fsum[0], fsum[1], fsum[2]);
+  return 0;
+}
