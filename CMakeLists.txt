@@ -57,6 +57,8 @@ add_executable(asph_loop_bench EXCLUDE_FROM_ALL bench/loop_bench.cpp
 target_include_directories(asph_loop_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO)
 target_link_libraries(asph_loop_bench PRIVATE Eigen3::Eigen)
 target_compile_options(asph_loop_bench PRIVATE -Wall -Wextra -fopenmp-simd)
+# position-independent as in the plugin and lmp_asph, so that the code is the same
+set_target_properties(asph_loop_bench PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(ASPHTRIBO_NATIVE)
   target_compile_options(asph_loop_bench PRIVATE -march=native)
 endif()

@@ -186,7 +186,6 @@ namespace pairkernel {
       const double *cutsqa = s.cutsq[s.ctype[A]];
       const int qb = s.first[A], qe = s.first[A + 1];
       const int na = s.nvalid[A];
-      const int npass = (na + R - 1) / R;
       // i-side sums of each atom of A, per lane: the atoms of A run over one j
       // cluster after the other, so each j block is read from memory once per A
       // (with the paper's kernel the j blocks of one atom do not fit in L2)
@@ -228,26 +227,35 @@ namespace pairkernel {
         const double *__restrict jx = R > 1 ? &jxp[0][0] : pb + X * W;
         double *__restrict jdst = R > 1 ? &jt[0][0] : ab;
 
-        for (int p = 0; p < npass; ++p) {
+        // the passes to run: those whose i atoms some lane of B can reach (B's bounding
+        // box is this step's) and, under the ghost rule, that do not lie above all of B
+        // in x; tested for the W atoms of A at once, without branches, then the set bits
+        // in turn (rather than a test and a branch per pass: AVX2 1.09x, the others
+        // within noise; bench/loop_bench.py)
+        unsigned run = 0;
+        {
+          const double *bx = s.cbox + (std::size_t) 6 * B;
+          const double b0 = bx[0], b1 = bx[1], b2 = bx[2], b3 = bx[3], b4 = bx[4], b5 = bx[5];
+          alignas(64) double reach[W];
+#pragma omp simd
+          for (int l = 0; l < W; ++l) {
+            const double xi0 = pa[X * W + l], xi1 = pa[(X + 1) * W + l],
+                         xi2 = pa[(X + 2) * W + l];
+            // (ternaries, not std::fmax: that is a call into libm here; padding atoms are
+            // far from every box)
+            const double d0 = xi0 < b0 ? b0 - xi0 : (xi0 > b3 ? xi0 - b3 : 0.0);
+            const double d1 = xi1 < b1 ? b1 - xi1 : (xi1 > b4 ? xi1 - b4 : 0.0);
+            const double d2 = xi2 < b2 ? b2 - xi2 : (xi2 > b5 ? xi2 - b5 : 0.0);
+            reach[l] = (d0 * d0 + d1 * d1 + d2 * d2 < cs) & !(rule & (xi0 > b3)) ? 1.0 : 0.0;
+          }
+          for (int l = 0; l < W; ++l) run |= (unsigned) (reach[l] != 0.0) << l;
+          if (R > 1) run = (run | (run >> 1)) & 0x55u;    // pass p: atoms 2p and 2p + 1
+        }
+        for (; run; run &= run - 1) {
+          const int p = __builtin_ctz(run) / R;
           const int a = R * p;    // the pass's first i atom
           const T *__restrict isrc = R > 1 ? &iexp[p][0][0] : pat + a;
           const double *__restrict ix = R > 1 ? &ixp[p][0][0] : pa + X * W + a;
-          // skip a pass whose i atoms no lane of B can reach (the bounding box is this
-          // step's), or, under the ghost rule, that lie above all of B in x
-          {
-            const double *bx = s.cbox + (std::size_t) 6 * B;
-            bool reach = false;
-            for (int h = 0; h < R; ++h) {
-              const double xi0 = pa[X * W + a + h], xi1 = pa[(X + 1) * W + a + h],
-                           xi2 = pa[(X + 2) * W + a + h];
-              // (ternaries, not std::fmax: that is a call into libm here)
-              const double d0 = xi0 < bx[0] ? bx[0] - xi0 : (xi0 > bx[3] ? xi0 - bx[3] : 0.0);
-              const double d1 = xi1 < bx[1] ? bx[1] - xi1 : (xi1 > bx[4] ? xi1 - bx[4] : 0.0);
-              const double d2 = xi2 < bx[2] ? bx[2] - xi2 : (xi2 > bx[5] ? xi2 - bx[5] : 0.0);
-              reach = reach || (d0 * d0 + d1 * d1 + d2 * d2 < cs && !(rule && xi0 > bx[3]));
-            }
-            if (!reach) continue;
-          }
           double(&ib)[NA][P] = ia[p];
           // the self pair's upper triangle, compared in doubles: an int lane test
           // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
