@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -124,12 +125,21 @@ int main(int argc, char **argv)
   for (int c = 0; c < cl.nclus; ++c)
     for (int l = 0; l < cl.nvalid[c]; ++l)
       for (int d = 0; d < 3; ++d) fsum[d] += acc[pk::acc_at(c, pk::AF + d, l)];
+  // a hash of the accumulators' bits: two builds whose arithmetic is the same in the same
+  // order print the same one
+  std::uint64_t hash = 1469598103934665603ull;
+  for (double a : acc) {
+    std::uint64_t b;
+    std::memcpy(&b, &a, sizeof b);
+    hash = (hash ^ b) * 1099511628211ull;
+  }
   std::printf("loop %s precision %s cut %g um: %d atoms, %.0f pairs, %ld of %ld passes run "
               "(%.3f), lanes of those holding a pair %.3f\n",
               pk::cluster_loop_isa(), mixed ? "mixed" : "double", cut, n, pairs, run, listed,
               (double) run / listed, pairs / (pk::W * (double) run));
   std::printf("time %.4f s (min of %d)  %.2f ns per pass run  %.3f ns per pair  "
-              "sum of f %.2e %.2e %.2e\n",
-              best, reps, 1e9 * best / run, 1e9 * best / pairs, fsum[0], fsum[1], fsum[2]);
+              "sum of f %.2e %.2e %.2e  hash %016llx\n",
+              best, reps, 1e9 * best / run, 1e9 * best / pairs, fsum[0], fsum[1], fsum[2],
+              (unsigned long long) hash);
   return 0;
 }

@@ -205,40 +205,43 @@ namespace pairkernel {
 
     using LoopFn = void (*)(int, int, int, const Setup &, int, int, double *, Counts &);
 
-    template <int NEWTON, int PAPER, typename T, int R>
+    template <int NEWTON, int PAPER, typename T, int R, bool PICK>
     inline __attribute__((always_inline)) void loop_body(int virial, const Setup &s, int lo,
                                                          int hi, double *acc, Counts &cnt)
     {
       if (virial)
-        cluster_loop<NEWTON, PAPER, true, T, R>(s, lo, hi, acc, cnt);
+        cluster_loop<NEWTON, PAPER, true, T, R, PICK>(s, lo, hi, acc, cnt);
       else
-        cluster_loop<NEWTON, PAPER, false, T, R>(s, lo, hi, acc, cnt);
+        cluster_loop<NEWTON, PAPER, false, T, R, PICK>(s, lo, hi, acc, cnt);
     }
 
-    // T: double, or float for precision mixed; R: i atoms per pass (each its own
-    // function, so that each can have its own target options)
-#define ASPHTRIBO_LOOP_FN(NAME, ATTR, T, R)                                             \
+    // T: double, or float for precision mixed; R: i atoms per pass; PICK: the passes of
+    // a j cluster picked by one test of all atoms (cluster_loop); each its own function,
+    // so that each can have its own target options
+#define ASPHTRIBO_LOOP_FN(NAME, ATTR, T, R, PICK)                                       \
   ATTR void NAME(int newton, int paper, int virial, const Setup &s, int lo, int hi,      \
                  double *acc, Counts &cnt)                                               \
   {                                                                                      \
     if (newton)                                                                          \
-      paper ? loop_body<1, 1, T, R>(virial, s, lo, hi, acc, cnt)                         \
-            : loop_body<1, 0, T, R>(virial, s, lo, hi, acc, cnt);                        \
+      paper ? loop_body<1, 1, T, R, PICK>(virial, s, lo, hi, acc, cnt)                   \
+            : loop_body<1, 0, T, R, PICK>(virial, s, lo, hi, acc, cnt);                  \
     else                                                                                 \
-      paper ? loop_body<0, 1, T, R>(virial, s, lo, hi, acc, cnt)                         \
-            : loop_body<0, 0, T, R>(virial, s, lo, hi, acc, cnt);                        \
+      paper ? loop_body<0, 1, T, R, PICK>(virial, s, lo, hi, acc, cnt)                   \
+            : loop_body<0, 0, T, R, PICK>(virial, s, lo, hi, acc, cnt);                  \
   }
 
-    ASPHTRIBO_LOOP_FN(loop_base, , double, 1)
-    ASPHTRIBO_LOOP_FN(loop_base_mixed, , float, 1)
+    ASPHTRIBO_LOOP_FN(loop_base, , double, 1, true)
+    ASPHTRIBO_LOOP_FN(loop_base_mixed, , float, 1, true)
 #if defined(__x86_64__) && defined(__GNUC__)
 #define ASPHTRIBO_HAVE_X86_CLONES 1
-    ASPHTRIBO_LOOP_FN(loop_avx2, __attribute__((target("avx2,fma"))), double, 1)
-    ASPHTRIBO_LOOP_FN(loop_avx2_mixed, __attribute__((target("avx2,fma"))), float, 1)
-    ASPHTRIBO_LOOP_FN(loop_avx512, __attribute__((target("avx512f,avx2,fma"))), double, 1)
+    ASPHTRIBO_LOOP_FN(loop_avx2, __attribute__((target("avx2,fma"))), double, 1, true)
+    ASPHTRIBO_LOOP_FN(loop_avx2_mixed, __attribute__((target("avx2,fma"))), float, 1, true)
+    // (a branch per pass: 1.05x faster than PICK here at 16 um, the same at 8 um)
+    ASPHTRIBO_LOOP_FN(loop_avx512, __attribute__((target("avx512f,avx2,fma"))), double, 1, false)
     // float on AVX-512: two i atoms per pass, 16 lanes, one zmm (the one-atom, 8-lane
     // float loop built for AVX-512 ran 1.4x slower than the AVX2 one, doc/performance.md)
-    ASPHTRIBO_LOOP_FN(loop_avx512_mixed, __attribute__((target("avx512f,avx2,fma"))), float, 2)
+    ASPHTRIBO_LOOP_FN(loop_avx512_mixed, __attribute__((target("avx512f,avx2,fma"))), float, 2,
+                      true)
 #endif
 
     struct Loops {

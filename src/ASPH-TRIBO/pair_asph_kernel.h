@@ -139,9 +139,11 @@ namespace pairkernel {
   // float on AVX-512 (16 lanes fill a zmm; W = 16 clusters would fill fewer lanes
   // within the cutoff); the i fields of each pass and the j fields are first laid out
   // lane by lane, and the j sums of a j cluster's passes are folded into its W lanes
-  // at the end.
+  // at the end. PICK: how the passes of a j cluster that can reach it are found (below).
+  // The results do not depend on R or PICK beyond round-off (R) and not at all (PICK).
 
-  template <int NEWTON, int PAPER, bool VIRIAL, typename T = double, int R = 1>
+  template <int NEWTON, int PAPER, bool VIRIAL, typename T = double, int R = 1,
+            bool PICK = true>
   inline __attribute__((always_inline)) void
   cluster_loop(const Setup &s, int lo, int hi, double *__restrict acc, Counts &cnt)
   {
@@ -186,6 +188,7 @@ namespace pairkernel {
       const double *cutsqa = s.cutsq[s.ctype[A]];
       const int qb = s.first[A], qe = s.first[A + 1];
       const int na = s.nvalid[A];
+      const int npass = (na + R - 1) / R;
       // i-side sums of each atom of A, per lane: the atoms of A run over one j
       // cluster after the other, so each j block is read from memory once per A
       // (with the paper's kernel the j blocks of one atom do not fit in L2)
@@ -229,12 +232,12 @@ namespace pairkernel {
 
         // the passes to run: those whose i atoms some lane of B can reach (B's bounding
         // box is this step's) and, under the ghost rule, that do not lie above all of B
-        // in x; tested for the W atoms of A at once, without branches, then the set bits
-        // in turn (rather than a test and a branch per pass: AVX2 1.09x, the others
-        // within noise; bench/loop_bench.py)
+        // in x. PICK: the W atoms of A tested at once, without branches, and the set bits
+        // run in turn (AVX2 1.09x); otherwise a test and a branch per pass (the AVX-512
+        // double loop: 1.05x faster so at 16 um; bench/loop_bench.py)
+        const double *bx = s.cbox + (std::size_t) 6 * B;
         unsigned run = 0;
-        {
-          const double *bx = s.cbox + (std::size_t) 6 * B;
+        if constexpr (PICK) {
           const double b0 = bx[0], b1 = bx[1], b2 = bx[2], b3 = bx[3], b4 = bx[4], b5 = bx[5];
           alignas(64) double reach[W];
 #pragma omp simd
@@ -251,8 +254,23 @@ namespace pairkernel {
           for (int l = 0; l < W; ++l) run |= (unsigned) (reach[l] != 0.0) << l;
           if (R > 1) run = (run | (run >> 1)) & 0x55u;    // pass p: atoms 2p and 2p + 1
         }
-        for (; run; run &= run - 1) {
-          const int p = __builtin_ctz(run) / R;
+        for (int it = 0; PICK ? run != 0 : it < npass; ++it) {
+          int p = it;
+          if constexpr (PICK) {
+            p = __builtin_ctz(run) / R;
+            run &= run - 1;
+          } else {
+            bool reach = false;
+            for (int h = 0; h < R; ++h) {
+              const double xi0 = pa[X * W + R * p + h], xi1 = pa[(X + 1) * W + R * p + h],
+                           xi2 = pa[(X + 2) * W + R * p + h];
+              const double d0 = xi0 < bx[0] ? bx[0] - xi0 : (xi0 > bx[3] ? xi0 - bx[3] : 0.0);
+              const double d1 = xi1 < bx[1] ? bx[1] - xi1 : (xi1 > bx[4] ? xi1 - bx[4] : 0.0);
+              const double d2 = xi2 < bx[2] ? bx[2] - xi2 : (xi2 > bx[5] ? xi2 - bx[5] : 0.0);
+              reach = reach || (d0 * d0 + d1 * d1 + d2 * d2 < cs && !(rule && xi0 > bx[3]));
+            }
+            if (!reach) continue;
+          }
           const int a = R * p;    // the pass's first i atom
           const T *__restrict isrc = R > 1 ? &iexp[p][0][0] : pat + a;
           const double *__restrict ix = R > 1 ? &ixp[p][0][0] : pa + X * W + a;
