@@ -72,22 +72,13 @@ int main(int argc, char **argv)
   std::vector<float> cdataf(cdata.size());
   for (int c = 0; c < cl.nclus; ++c) {
     double *blk = &cdata[(std::size_t) c * pk::NF * pk::W];
-    double *bx = &cl.box[(std::size_t) 6 * c];
-    for (int l = 0; l < pk::W; ++l) {
-      const int i = cl.perm[(std::size_t) c * pk::W + l];
-      if (i < 0) {
-        pk::pack_pad(blk, l);
-        continue;
-      }
+    pk::pack_cluster(cl, c, blk, [&](double *b, int l, int i) {
       const double sr[6] = {-1e3 * (1 + 0.1 * U(gen)), -1e3, -1e3, 10 * U(gen), 10 * U(gen),
                             10 * U(gen)};
-      pk::pack_atom(blk, l, &x[3 * i], &v[3 * i], g, kp.norm * 0.2 * 0.2 * 0.05, sr, 4.0, RHO,
+      pk::pack_atom(b, l, &x[3 * i], &v[3 * i], g, kp.norm * 0.2 * 0.2 * 0.05, sr, 4.0, RHO,
                     MASS);
-      for (int d = 0; d < 3; ++d) {
-        bx[d] = l ? std::min(bx[d], x[3 * i + d]) : x[3 * i + d];
-        bx[3 + d] = l ? std::max(bx[3 + d], x[3 * i + d]) : x[3 * i + d];
-      }
-    }
+      return &x[3 * i];
+    });
     pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::W]);
   }
   const pk::Setup s = cl.setup(kp.alpha_W, kp.eta_cut, 2.0, 5.0, 0.01, cdata.data(),

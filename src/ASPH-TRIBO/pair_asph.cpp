@@ -212,20 +212,11 @@ void PairASPH::compute(int eflag, int vflag)
 #endif
   for (int c = 0; c < cl.nclus; ++c) {
     double *blk = cdata + (size_t) c * pk::NF * pk::W;
-    double *bx = clist->box.data() + (size_t) 6 * c;
-    for (int l = 0; l < pk::W; ++l) {
-      const int i = cl.perm[(size_t) c * pk::W + l];
-      if (i < 0) {
-        pk::pack_pad(blk, l);
-        continue;
-      }
-      pk::pack_atom(blk, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i],
-                    rho[i], mass[type[i]]);
-      for (int a = 0; a < 3; ++a) {
-        bx[a] = l ? std::min(bx[a], x[i][a]) : x[i][a];
-        bx[3 + a] = l ? std::max(bx[3 + a], x[i][a]) : x[i][a];
-      }
-    }
+    pk::pack_cluster(*clist, c, blk, [&](double *b, int l, int i) {
+      pk::pack_atom(b, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i], rho[i],
+                    mass[type[i]]);
+      return x[i];
+    });
     if (mixed) pk::to_float_block(blk, cdataf + (size_t) c * pk::NF * pk::W);
   }
 

@@ -21,6 +21,7 @@
 
 #include "pair_asph_kernel.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace asphtribo {
@@ -49,6 +50,27 @@ namespace pairkernel {
     Setup setup(double alpha_W, double eta_cut, double alpha_Pi, double beta_Pi, double eps,
                 const double *cdata, const float *cdataf, double **cutsq) const;
   };
+
+  // cluster c's block (at blk) and this step's bounding box: atom(blk, l, i) packs atom i
+  // into lane l (pack_atom) and returns its position; padding lanes get pack_pad. (Shared
+  // by pair asph, the loop's unit test and its benchmark.)
+  template <typename PackAtom>
+  inline void pack_cluster(ClusterList &cl, int c, double *blk, PackAtom atom)
+  {
+    double *bx = &cl.box[(std::size_t) 6 * c];
+    for (int l = 0; l < W; ++l) {
+      const int i = cl.perm[(std::size_t) c * W + l];
+      if (i < 0) {
+        pack_pad(blk, l);
+        continue;
+      }
+      const double *xi = atom(blk, l, i);    // (lane 0 holds a real atom)
+      for (int a = 0; a < 3; ++a) {
+        bx[a] = l ? std::min(bx[a], xi[a]) : xi[a];
+        bx[3 + a] = l ? std::max(bx[3 + a], xi[a]) : xi[a];
+      }
+    }
+  }
 
   // the vectorised loop (pair_asph_kernel.h) compiled for AVX-512, AVX2 + FMA and the
   // baseline, picked by the CPU's features, or by $ASPHTRIBO_ISA = avx512|avx2|baseline;

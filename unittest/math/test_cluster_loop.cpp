@@ -127,24 +127,15 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial, bool mix
   std::vector<float> cdataf(cdata.size());
   for (int c = 0; c < cl.nclus; ++c) {
     double *blk = &cdata[(std::size_t) c * pk::NF * pk::W];
-    double *bx = &cl.box[(std::size_t) 6 * c];
-    for (int l = 0; l < pk::W; ++l) {
-      const int i = cl.perm[(std::size_t) c * pk::W + l];
-      if (i < 0) {
-        pk::pack_pad(blk, l);
-        continue;
-      }
+    pk::pack_cluster(cl, c, blk, [&](double *b, int l, int i) {
       const double p = am::eos_pressure(H_CR, a.rho[i], a.u[i]);
       double sr[6];
       asphtribo::pairmath::stress_over_rho2_sym6(p, &a.s[6 * i], a.rho[i], sr);
-      pk::pack_atom(blk, l, &a.x[3 * i], &a.v[3 * i], &a.g[9 * i],
+      pk::pack_atom(b, l, &a.x[3 * i], &a.v[3 * i], &a.g[9 * i],
                     kp.norm * am::load_mat9(&a.g[9 * i]).determinant(), sr,
                     am::eos_sound_speed(H_CR, a.rho[i], p), a.rho[i], a.m[i]);
-      for (int d = 0; d < 3; ++d) {
-        bx[d] = l ? std::min(bx[d], a.x[3 * i + d]) : a.x[3 * i + d];
-        bx[3 + d] = l ? std::max(bx[3 + d], a.x[3 * i + d]) : a.x[3 * i + d];
-      }
-    }
+      return &a.x[3 * i];
+    });
     pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::W]);
   }
   const pk::Setup s = cl.setup(kp.alpha_W, kp.eta_cut, A_PI, B_PI, EPS, cdata.data(),
