@@ -84,18 +84,14 @@ int main(int argc, char **argv)
   const pk::Setup s = cl.setup(kp.alpha_W, kp.eta_cut, 2.0, 5.0, 0.01, cdata.data(),
                                cdataf.data(), cutsq);
 
-  // the passes listed and the passes run (the loop's skip test, done here in scalar)
+  // the passes listed and the passes run (the loop's skip test; no ghosts here)
   long listed = 0, run = 0;
   for (int A = 0; A < cl.nclocal; ++A)
     for (int q = cl.first[A]; q < cl.first[A + 1]; ++q) {
       const double *bx = &cl.box[(std::size_t) 6 * cl.jc[q]];
       for (int a = 0; a < cl.nvalid[A]; ++a) {
-        double d2 = 0.0;
-        for (int k = 0; k < 3; ++k) {
-          const double xi = cdata[pk::at(A, pk::X + k, a)];
-          const double d = xi < bx[k] ? bx[k] - xi : (xi > bx[3 + k] ? xi - bx[3 + k] : 0.0);
-          d2 += d * d;
-        }
+        const double d2 = pk::box_gap2(cdata[pk::at(A, pk::X, a)], cdata[pk::at(A, pk::X + 1, a)],
+                                       cdata[pk::at(A, pk::X + 2, a)], bx);
         ++listed;
         run += d2 < cut * cut;
       }

@@ -120,6 +120,17 @@ namespace pairkernel {
   alignas(64) constexpr double DLANE[2 * W] = {0, 1, 2, 3, 4, 5, 6, 7, -1, 0, 1, 2, 3, 4, 5, 6};
   alignas(64) constexpr double IOFF[2 * W] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};
 
+  // squared distance of the point (x0, x1, x2) from the box bx (lo xyz, hi xyz), 0 inside:
+  // the loop skips an i atom whose distance from a j cluster's box is not within the
+  // cutoff. (Ternaries, not std::fmax: that is a call into libm inside the loop.)
+  inline double box_gap2(double x0, double x1, double x2, const double *bx)
+  {
+    const double d0 = x0 < bx[0] ? bx[0] - x0 : (x0 > bx[3] ? x0 - bx[3] : 0.0);
+    const double d1 = x1 < bx[1] ? bx[1] - x1 : (x1 > bx[4] ? x1 - bx[4] : 0.0);
+    const double d2 = x2 < bx[2] ? bx[2] - x2 : (x2 > bx[5] ? x2 - bx[5] : 0.0);
+    return d0 * d0 + d1 * d1 + d2 * d2;
+  }
+
   struct Counts {
     double cut, kernel;
     double visc;    // viscous heating rate sum_i m_i (du_i/dt)_Pi of these pairs (energy/time)
@@ -238,18 +249,16 @@ namespace pairkernel {
         const double *bx = s.cbox + (std::size_t) 6 * B;
         unsigned run = 0;
         if constexpr (PICK) {
-          const double b0 = bx[0], b1 = bx[1], b2 = bx[2], b3 = bx[3], b4 = bx[4], b5 = bx[5];
+          // (B's box in locals: read through bx, the lane loop ran 1.05x slower on AVX2)
+          const double bb[6] = {bx[0], bx[1], bx[2], bx[3], bx[4], bx[5]};
           alignas(64) double reach[W];
 #pragma omp simd
-          for (int l = 0; l < W; ++l) {
-            const double xi0 = pa[X * W + l], xi1 = pa[(X + 1) * W + l],
-                         xi2 = pa[(X + 2) * W + l];
-            // (ternaries, not std::fmax: that is a call into libm here; padding atoms are
-            // far from every box)
-            const double d0 = xi0 < b0 ? b0 - xi0 : (xi0 > b3 ? xi0 - b3 : 0.0);
-            const double d1 = xi1 < b1 ? b1 - xi1 : (xi1 > b4 ? xi1 - b4 : 0.0);
-            const double d2 = xi2 < b2 ? b2 - xi2 : (xi2 > b5 ? xi2 - b5 : 0.0);
-            reach[l] = (d0 * d0 + d1 * d1 + d2 * d2 < cs) & !(rule & (xi0 > b3)) ? 1.0 : 0.0;
+          for (int l = 0; l < W; ++l) {    // (padding atoms are far from every box)
+            const double xi0 = pa[X * W + l];
+            reach[l] = (box_gap2(xi0, pa[(X + 1) * W + l], pa[(X + 2) * W + l], bb) < cs) &
+                    !(rule & (xi0 > bb[3]))
+                ? 1.0
+                : 0.0;
           }
           for (int l = 0; l < W; ++l) run |= (unsigned) (reach[l] != 0.0) << l;
           if (R > 1) run = (run | (run >> 1)) & 0x55u;    // pass p: atoms 2p and 2p + 1
@@ -262,12 +271,10 @@ namespace pairkernel {
           } else {
             bool reach = false;
             for (int h = 0; h < R; ++h) {
-              const double xi0 = pa[X * W + R * p + h], xi1 = pa[(X + 1) * W + R * p + h],
-                           xi2 = pa[(X + 2) * W + R * p + h];
-              const double d0 = xi0 < bx[0] ? bx[0] - xi0 : (xi0 > bx[3] ? xi0 - bx[3] : 0.0);
-              const double d1 = xi1 < bx[1] ? bx[1] - xi1 : (xi1 > bx[4] ? xi1 - bx[4] : 0.0);
-              const double d2 = xi2 < bx[2] ? bx[2] - xi2 : (xi2 > bx[5] ? xi2 - bx[5] : 0.0);
-              reach = reach || (d0 * d0 + d1 * d1 + d2 * d2 < cs && !(rule && xi0 > bx[3]));
+              const int ai = R * p + h;
+              const double xi0 = pa[X * W + ai];
+              reach = reach || (box_gap2(xi0, pa[(X + 1) * W + ai], pa[(X + 2) * W + ai], bx) < cs &&
+                                !(rule && xi0 > bx[3]));
             }
             if (!reach) continue;
           }
