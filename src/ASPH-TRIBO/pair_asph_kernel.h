@@ -131,6 +131,18 @@ namespace pairkernel {
     return d0 * d0 + d1 * d1 + d2 * d2;
   }
 
+  // p, with its value hidden from the optimiser. Given the pass loop's j bases this way,
+  // GCC addresses every field and sum of a pass as base + constant; otherwise it hoists
+  // the 40-odd addresses out of the pass loop, has too few registers to hold them and
+  // reloads them from the stack in every pass (53 against 10 integer loads per AVX-512
+  // pass; loop bench: double 1.04-1.12x, mixed 1.01-1.03x). An empty asm with a
+  // register operand: GCC and Clang, any target.
+  template <typename Q> inline Q *opaque(Q *p)
+  {
+    asm("" : "+r"(p));
+    return p;
+  }
+
   struct Counts {
     double cut, kernel;
     double visc;    // viscous heating rate sum_i m_i (du_i/dt)_Pi of these pairs (energy/time)
@@ -282,17 +294,21 @@ namespace pairkernel {
           const T *__restrict isrc = R > 1 ? &iexp[p][0][0] : pat + a;
           const double *__restrict ix = R > 1 ? &ixp[p][0][0] : pa + X * W + a;
           double(&ib)[NA][P] = ia[p];
+          // the j cluster's bases, opaque (see opaque()): 1.04-1.12x in double
+          const T *__restrict jsl = opaque(jsrc);
+          const double *__restrict jxl = opaque(jx);
+          double *__restrict jdl = opaque(jdst);
           // the self pair's upper triangle, compared in doubles: an int lane test
           // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
           const double lmin = self ? a + 0.5 : -(double) W;
           const double imax = na - a - 0.5;    // R > 1: lanes of an i atom past na are off
           auto I = [isrc](int f, int l) -> T { return isrc[f * IS + l * IL]; };
-          auto J = [jsrc](int f, int l) -> T { return jsrc[f * P + l]; };
+          auto J = [jsl](int f, int l) -> T { return jsl[f * P + l]; };
 
 #pragma omp simd
           for (int l = 0; l < nl; ++l) {
             const double xi0 = ix[l * IL], xi1 = ix[IS + l * IL], xi2 = ix[2 * IS + l * IL];
-            const double xj0 = jx[l], xj1 = jx[P + l], xj2 = jx[2 * P + l];
+            const double xj0 = jxl[l], xj1 = jxl[P + l], xj2 = jxl[2 * P + l];
             const double x0 = xi0 - xj0, x1 = xi1 - xj1, x2 = xi2 - xj2;
             const double rsq = x0 * x0 + x1 * x1 + x2 * x2;
             // bitwise & and |, not && and ||: no branches in the loop body
@@ -371,7 +387,7 @@ namespace pairkernel {
             // viscous heating of the pair, m_i du_i + m_j du_j from the Pi term alone:
             // mm Pi vg / 2 on each side (the j side only where this rank adds it)
             lsum[2][l] += (T(0.5) + T(0.5) * jw) * mm * Pi * vg;
-            double *__restrict jd = jdst + l;
+            double *__restrict jd = jdl + l;
             jd[AF * P] -= jw * mm * Ag0;
             jd[(AF + 1) * P] -= jw * mm * Ag1;
             jd[(AF + 2) * P] -= jw * mm * Ag2;
