@@ -38,6 +38,7 @@
 #include <cmath>
 #include <cstddef>
 #include <initializer_list>
+#include <type_traits>
 
 namespace asphtribo {
 namespace pairkernel {
@@ -204,6 +205,13 @@ namespace pairkernel {
     alignas(64) T jexp[RX ? NF : 1][RX ? P : 1];
     alignas(64) double jxp[3][RX ? P : 1];
     alignas(64) double jt[RX ? NA : 1][RX ? P : 1];
+    // MIX: the j sums other than the force and the virial (drho, du, L: NJQ of them)
+    // summed in float over the passes of one j cluster (at most W terms a lane), then
+    // added to the double sums once per cluster pair. The force stays double pair by
+    // pair, so that j gets exactly minus what i gets.
+    constexpr int NJQ = AV - ADRHO;
+    constexpr int QA = MIX ? AV : ADRHO;      // the j sums of k in [ADRHO, QA) go to jtq
+    alignas(64) T jtq[MIX ? NJQ : 1][MIX ? P : 1];
 
     for (int A = lo; A < hi; ++A) {
       const double *__restrict pa = s.cdata + (std::size_t) A * NF * W;
@@ -247,11 +255,21 @@ namespace pairkernel {
           for (int k = 0; k < NA; ++k)
             for (int l = 0; l < P; ++l) jt[k][l] = 0.0;
         }
+        if constexpr (MIX)
+          for (int k = 0; k < NJQ; ++k)
+            for (int l = 0; l < P; ++l) jtq[k][l] = T(0.0);
         // j field f of lane l: jsrc[f * P + l]; coordinate k: jx[k * P + l]; j sum k:
         // jdst[k * P + l]
         const T *__restrict jsrc = R > 1 ? &jexp[0][0] : pbt;
         const double *__restrict jx = R > 1 ? &jxp[0][0] : pb + X * W;
         double *__restrict jdst = R > 1 ? &jt[0][0] : ab;
+        // j sum k in [ADRHO, AV): jqdst[(k - ADRHO) * P + l] (MIX: jtq; otherwise jdst's)
+        using TQ = std::conditional_t<MIX, T, double>;
+        TQ *__restrict jqdst;
+        if constexpr (MIX)
+          jqdst = &jtq[0][0];
+        else
+          jqdst = jdst + ADRHO * P;
 
         // the passes to run: those whose i atoms some lane of B can reach (B's bounding
         // box is this step's) and, under the ghost rule, that do not lie above all of B
@@ -298,6 +316,7 @@ namespace pairkernel {
           const T *__restrict jsl = opaque(jsrc);
           const double *__restrict jxl = opaque(jx);
           double *__restrict jdl = opaque(jdst);
+          TQ *__restrict jql = opaque(jqdst);
           // the self pair's upper triangle, compared in doubles: an int lane test
           // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
           const double lmin = self ? a + 0.5 : -(double) W;
@@ -388,17 +407,18 @@ namespace pairkernel {
             // mm Pi vg / 2 on each side (the j side only where this rank adds it)
             lsum[2][l] += (T(0.5) + T(0.5) * jw) * mm * Pi * vg;
             double *__restrict jd = jdl + l;
+            TQ *__restrict jq = jql + l;    // jq[(k - ADRHO) * P]: j sum k in [ADRHO, AV)
             jd[AF * P] -= jw * mm * Ag0;
             jd[(AF + 1) * P] -= jw * mm * Ag1;
             jd[(AF + 2) * P] -= jw * mm * Ag2;
-            jd[ADRHO * P] += jw * mi * vg;
-            jd[ADU * P] += jw * T(-0.5) * mi * vAg;
+            jq[(ADRHO - ADRHO) * P] += jw * mi * vg;
+            jq[(ADU - ADRHO) * P] += jw * T(-0.5) * mi * vAg;
             const T c0 = -jw * mrhoi * w0, c1 = -jw * mrhoi * w1, c2 = -jw * mrhoi * w2;
-            jd[AL * P] += c0 * gg0, jd[(AL + 1) * P] += c0 * gg1;
-            jd[(AL + 2) * P] += c0 * gg2, jd[(AL + 3) * P] += c1 * gg0;
-            jd[(AL + 4) * P] += c1 * gg1, jd[(AL + 5) * P] += c1 * gg2;
-            jd[(AL + 6) * P] += c2 * gg0, jd[(AL + 7) * P] += c2 * gg1;
-            jd[(AL + 8) * P] += c2 * gg2;
+            jq[(AL - ADRHO) * P] += c0 * gg0, jq[(AL + 1 - ADRHO) * P] += c0 * gg1;
+            jq[(AL + 2 - ADRHO) * P] += c0 * gg2, jq[(AL + 3 - ADRHO) * P] += c1 * gg0;
+            jq[(AL + 4 - ADRHO) * P] += c1 * gg1, jq[(AL + 5 - ADRHO) * P] += c1 * gg2;
+            jq[(AL + 6 - ADRHO) * P] += c2 * gg0, jq[(AL + 7 - ADRHO) * P] += c2 * gg1;
+            jq[(AL + 8 - ADRHO) * P] += c2 * gg2;
             if constexpr (VIRIAL) {
               // r (x) f of the pair, f = m_i m_j Ag on i; half to each side (the i side
               // times m_i below), the j side where this rank adds it (ev_tally_xyz)
@@ -415,7 +435,12 @@ namespace pairkernel {
         }
         if constexpr (R > 1)    // the j sums of the passes into the cluster's lanes
           for (int k = 0; k < NA; ++k)
-            for (int l = 0; l < W; ++l) ab[k * W + l] += jt[k][l] + jt[k][W + l];
+            if (k < ADRHO || k >= QA)
+              for (int l = 0; l < W; ++l) ab[k * W + l] += jt[k][l] + jt[k][W + l];
+        if constexpr (MIX)
+          for (int k = 0; k < NJQ; ++k)
+            for (int l = 0; l < W; ++l)
+              ab[(ADRHO + k) * W + l] += (double) jtq[k][l] + (R > 1 ? (double) jtq[k][(W + l) % P] : 0.0);
       }
       // the i side, summed over the lanes (force = m a: init_style insists on units
       // where ftm2v = 1)
