@@ -227,6 +227,15 @@ namespace pairkernel {
       for (int p = 0; p < NP; ++p)
         for (int k = 0; k < NA; ++k)
           for (int l = 0; l < P; ++l) ia[p][k][l] = 0.0;
+      // MIX: the i sums other than force and virial, as the j ones (jtq), in float over
+      // up to QFLUSH j clusters, then added to ia (qrun: the passes run since)
+      constexpr int QFLUSH = 8;
+      alignas(64) T iaq[MIX ? NP : 1][MIX ? NJQ : 1][MIX ? P : 1];
+      unsigned qrun = 0;
+      if constexpr (MIX)
+        for (int p = 0; p < NP; ++p)
+          for (int k = 0; k < NJQ; ++k)
+            for (int l = 0; l < P; ++l) iaq[p][k][l] = T(0.0);
       if constexpr (R > 1)    // (atoms past na are the block's padding records)
         for (int p = 0; p < NP; ++p)
           for (int h = 0; h < R; ++h) {
@@ -312,6 +321,13 @@ namespace pairkernel {
           const T *__restrict isrc = R > 1 ? &iexp[p][0][0] : pat + a;
           const double *__restrict ix = R > 1 ? &ixp[p][0][0] : pa + X * W + a;
           double(&ib)[NA][P] = ia[p];
+          // i sum k in [ADRHO, AV): ibq[(k - ADRHO) * P + l] (MIX: iaq; otherwise ib's)
+          TQ *__restrict ibq;
+          if constexpr (MIX) {
+            ibq = &iaq[p][0][0];
+            qrun |= 1u << a;
+          } else
+            ibq = &ib[ADRHO][0];
           // the j cluster's bases, opaque (see opaque()): 1.04-1.12x in double
           const T *__restrict jsl = opaque(jsrc);
           const double *__restrict jxl = opaque(jx);
@@ -391,14 +407,14 @@ namespace pairkernel {
             ib[AF][l] += (MIX ? mi * mjm : mjm) * Ag0;
             ib[AF + 1][l] += (MIX ? mi * mjm : mjm) * Ag1;
             ib[AF + 2][l] += (MIX ? mi * mjm : mjm) * Ag2;
-            ib[ADRHO][l] += mjm * vg;
-            ib[ADU][l] += T(-0.5) * mjm * vAg;
+            ibq[(ADRHO - ADRHO) * P + l] += mjm * vg;
+            ibq[(ADU - ADRHO) * P + l] += T(-0.5) * mjm * vAg;
             const T cL = -J(MRHO, l);
-            ib[AL][l] += cL * w0 * gg0, ib[AL + 1][l] += cL * w0 * gg1;
-            ib[AL + 2][l] += cL * w0 * gg2, ib[AL + 3][l] += cL * w1 * gg0;
-            ib[AL + 4][l] += cL * w1 * gg1, ib[AL + 5][l] += cL * w1 * gg2;
-            ib[AL + 6][l] += cL * w2 * gg0, ib[AL + 7][l] += cL * w2 * gg1;
-            ib[AL + 8][l] += cL * w2 * gg2;
+            ibq[(AL - ADRHO) * P + l] += cL * w0 * gg0, ibq[(AL + 1 - ADRHO) * P + l] += cL * w0 * gg1;
+            ibq[(AL + 2 - ADRHO) * P + l] += cL * w0 * gg2, ibq[(AL + 3 - ADRHO) * P + l] += cL * w1 * gg0;
+            ibq[(AL + 4 - ADRHO) * P + l] += cL * w1 * gg1, ibq[(AL + 5 - ADRHO) * P + l] += cL * w1 * gg2;
+            ibq[(AL + 6 - ADRHO) * P + l] += cL * w2 * gg0, ibq[(AL + 7 - ADRHO) * P + l] += cL * w2 * gg1;
+            ibq[(AL + 8 - ADRHO) * P + l] += cL * w2 * gg2;
             // j side (masked lanes add zeros; a ghost j without newton gets nothing,
             // its own rank computes the pair again)
             const T mm = mjm * mi;
@@ -441,6 +457,17 @@ namespace pairkernel {
           for (int k = 0; k < NJQ; ++k)
             for (int l = 0; l < W; ++l)
               ab[(ADRHO + k) * W + l] += (double) jtq[k][l] + (R > 1 ? (double) jtq[k][(W + l) % P] : 0.0);
+        if constexpr (MIX)
+          if ((q - qb) % QFLUSH == QFLUSH - 1 || q == qe - 1) {
+            for (; qrun != 0; qrun &= qrun - 1) {
+              const int p = __builtin_ctz(qrun) / R;
+              for (int k = 0; k < NJQ; ++k)
+                for (int l = 0; l < P; ++l) {
+                  ia[p][ADRHO + k][l] += (double) iaq[p][k][l];
+                  iaq[p][k][l] = T(0.0);
+                }
+            }
+          }
       }
       // the i side, summed over the lanes (force = m a: init_style insists on units
       // where ftm2v = 1)
