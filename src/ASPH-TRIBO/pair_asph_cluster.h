@@ -75,7 +75,7 @@ namespace pairkernel {
   // the vectorised loop (pair_asph_kernel.h) compiled for AVX-512, AVX2 + FMA and the
   // baseline, picked by the CPU's features, or by $ASPHTRIBO_ISA = avx512|avx2|baseline;
   // virial: also the per-pair virial (accumulators AV); mixed: the per-pair arithmetic
-  // in float (Setup::cdataf), the sums in double
+  // in float (Setup::cdataf), the sums in double (drho, du and L after float partial sums)
   void run_cluster_loop(int newton, int paper, int virial, int mixed, const Setup &s, int lo,
                         int hi, double *acc, Counts &cnt);
   const char *cluster_loop_isa();    // "avx512", "avx2" or "baseline" (both precisions)

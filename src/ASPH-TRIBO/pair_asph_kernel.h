@@ -157,7 +157,8 @@ namespace pairkernel {
   // local clusters [lo, hi); NEWTON = newton_pair, PAPER = visc paper; VIRIAL: also
   // the per-pair virial (per-atom virial, or the global one without fdotr) into AV;
   // T: the per-pair arithmetic (double; float for precision mixed: the separations,
-  // the cutoff tests and the ghost rule stay in double, as do all the sums).
+  // the cutoff tests and the ghost rule stay in double, as do the sums: drho, du and L
+  // after float partial sums, jtq and iaq).
   // R: i atoms per pass. R = 1: one i atom (its fields broadcast) against the W lanes
   // of a j cluster. R = 2: two i atoms against the j cluster twice, 2W lanes, for
   // float on AVX-512 (16 lanes fill a zmm; W = 16 clusters would fill fewer lanes
@@ -209,7 +210,7 @@ namespace pairkernel {
     // summed in float over the passes of one j cluster (at most W terms a lane), then
     // added to the double sums once per cluster pair. The force stays double pair by
     // pair, so that j gets exactly minus what i gets.
-    constexpr int NJQ = AV - ADRHO;
+    constexpr int NJQ = AV - ADRHO, QU = ADU - ADRHO, QL = AL - ADRHO;
     constexpr int QA = MIX ? AV : ADRHO;      // the j sums of k in [ADRHO, QA) go to jtq
     alignas(64) T jtq[MIX ? NJQ : 1][MIX ? P : 1];
 
@@ -407,14 +408,16 @@ namespace pairkernel {
             ib[AF][l] += (MIX ? mi * mjm : mjm) * Ag0;
             ib[AF + 1][l] += (MIX ? mi * mjm : mjm) * Ag1;
             ib[AF + 2][l] += (MIX ? mi * mjm : mjm) * Ag2;
-            ibq[(ADRHO - ADRHO) * P + l] += mjm * vg;
-            ibq[(ADU - ADRHO) * P + l] += T(-0.5) * mjm * vAg;
+            // (sums of [ADRHO, AV) as offsets from ADRHO: QU = du, QL = L)
+            TQ *__restrict iq = ibq + l;
+            iq[0] += mjm * vg;
+            iq[QU * P] += T(-0.5) * mjm * vAg;
             const T cL = -J(MRHO, l);
-            ibq[(AL - ADRHO) * P + l] += cL * w0 * gg0, ibq[(AL + 1 - ADRHO) * P + l] += cL * w0 * gg1;
-            ibq[(AL + 2 - ADRHO) * P + l] += cL * w0 * gg2, ibq[(AL + 3 - ADRHO) * P + l] += cL * w1 * gg0;
-            ibq[(AL + 4 - ADRHO) * P + l] += cL * w1 * gg1, ibq[(AL + 5 - ADRHO) * P + l] += cL * w1 * gg2;
-            ibq[(AL + 6 - ADRHO) * P + l] += cL * w2 * gg0, ibq[(AL + 7 - ADRHO) * P + l] += cL * w2 * gg1;
-            ibq[(AL + 8 - ADRHO) * P + l] += cL * w2 * gg2;
+            iq[QL * P] += cL * w0 * gg0, iq[(QL + 1) * P] += cL * w0 * gg1;
+            iq[(QL + 2) * P] += cL * w0 * gg2, iq[(QL + 3) * P] += cL * w1 * gg0;
+            iq[(QL + 4) * P] += cL * w1 * gg1, iq[(QL + 5) * P] += cL * w1 * gg2;
+            iq[(QL + 6) * P] += cL * w2 * gg0, iq[(QL + 7) * P] += cL * w2 * gg1;
+            iq[(QL + 8) * P] += cL * w2 * gg2;
             // j side (masked lanes add zeros; a ghost j without newton gets nothing,
             // its own rank computes the pair again)
             const T mm = mjm * mi;
@@ -427,14 +430,14 @@ namespace pairkernel {
             jd[AF * P] -= jw * mm * Ag0;
             jd[(AF + 1) * P] -= jw * mm * Ag1;
             jd[(AF + 2) * P] -= jw * mm * Ag2;
-            jq[(ADRHO - ADRHO) * P] += jw * mi * vg;
-            jq[(ADU - ADRHO) * P] += jw * T(-0.5) * mi * vAg;
+            jq[0] += jw * mi * vg;
+            jq[QU * P] += jw * T(-0.5) * mi * vAg;
             const T c0 = -jw * mrhoi * w0, c1 = -jw * mrhoi * w1, c2 = -jw * mrhoi * w2;
-            jq[(AL - ADRHO) * P] += c0 * gg0, jq[(AL + 1 - ADRHO) * P] += c0 * gg1;
-            jq[(AL + 2 - ADRHO) * P] += c0 * gg2, jq[(AL + 3 - ADRHO) * P] += c1 * gg0;
-            jq[(AL + 4 - ADRHO) * P] += c1 * gg1, jq[(AL + 5 - ADRHO) * P] += c1 * gg2;
-            jq[(AL + 6 - ADRHO) * P] += c2 * gg0, jq[(AL + 7 - ADRHO) * P] += c2 * gg1;
-            jq[(AL + 8 - ADRHO) * P] += c2 * gg2;
+            jq[QL * P] += c0 * gg0, jq[(QL + 1) * P] += c0 * gg1;
+            jq[(QL + 2) * P] += c0 * gg2, jq[(QL + 3) * P] += c1 * gg0;
+            jq[(QL + 4) * P] += c1 * gg1, jq[(QL + 5) * P] += c1 * gg2;
+            jq[(QL + 6) * P] += c2 * gg0, jq[(QL + 7) * P] += c2 * gg1;
+            jq[(QL + 8) * P] += c2 * gg2;
             if constexpr (VIRIAL) {
               // r (x) f of the pair, f = m_i m_j Ag on i; half to each side (the i side
               // times m_i below), the j side where this rank adds it (ev_tally_xyz)
@@ -456,7 +459,8 @@ namespace pairkernel {
         if constexpr (MIX)
           for (int k = 0; k < NJQ; ++k)
             for (int l = 0; l < W; ++l)
-              ab[(ADRHO + k) * W + l] += (double) jtq[k][l] + (R > 1 ? (double) jtq[k][(W + l) % P] : 0.0);
+              ab[(ADRHO + k) * W + l] +=
+                  (double) jtq[k][l] + (R > 1 ? (double) jtq[k][(W + l) % P] : 0.0);
         if constexpr (MIX)
           if ((q - qb) % QFLUSH == QFLUSH - 1 || q == qe - 1) {
             for (; qrun != 0; qrun &= qrun - 1) {
