@@ -239,9 +239,11 @@ namespace pairkernel {
     // (a branch per pass: 1.05x faster than PICK here at 16 um, the same at 8 um)
     ASPHTRIBO_LOOP_FN(loop_avx512, __attribute__((target("avx512f,avx2,fma"))), double, 1, false)
     // float on AVX-512: two i atoms per pass, 16 lanes, one zmm (the one-atom, 8-lane
-    // float loop built for AVX-512 ran 1.4x slower than the AVX2 one, doc/performance.md)
+    // float loop built for AVX-512 ran 1.4x slower than the AVX2 one, doc/performance.md);
+    // a branch per pass here too (1.01-1.02x at 8 um, 1.03-1.05x at 16 um against PICK,
+    // with the float partial sums)
     ASPHTRIBO_LOOP_FN(loop_avx512_mixed, __attribute__((target("avx512f,avx2,fma"))), float, 2,
-                      true)
+                      false)
 #endif
 
     struct Loops {
