@@ -285,7 +285,7 @@ namespace pairkernel {
         // box is this step's) and, under the ghost rule, that do not lie above all of B
         // in x. PICK: the W atoms of A tested at once, without branches, and the set bits
         // run in turn (AVX2 1.09x); otherwise a test and a branch per pass (the AVX-512
-        // double loop: 1.05x faster so at 16 um; bench/loop_bench.py)
+        // loops: 1.03-1.05x faster so at 16 um; bench/loop_bench.py)
         const double *bx = s.cbox + (std::size_t) 6 * B;
         unsigned run = 0;
         if constexpr (PICK) {
