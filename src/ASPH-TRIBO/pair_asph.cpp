@@ -141,7 +141,7 @@ void PairASPH::build_clusters()
     for (int j = i; j <= n; ++j) rows[i][j] = rows[j][i] = setflag[i][j] ? 1 : 0;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   clist->build(atom->x, atom->type, nlocal, nall, typeflag, rows.data(), cut, neighbor->skin,
-               force->newton_pair);
+               force->newton_pair, nthreads);
   clist_ncalls = neighbor->ncalls;
   clist_nlocal = nlocal;
   clist_nall = nall;

@@ -43,7 +43,7 @@ namespace pairkernel {
 
   void ClusterList::build(const double *const *x, const int *type, int nlocal, int nall,
                           const int *typeflag, int *const *interact, const double *const *cut,
-                          double skin, int newton)
+                          double skin, int newton, int nthreads)
   {
     int ntypes = 0;
     for (int i = 0; i < nall; ++i) ntypes = std::max(ntypes, type[i]);
@@ -116,15 +116,13 @@ namespace pairkernel {
       for (int c = 0; c < nclus; ++c) cmem[fill[cid[c]]++] = c;
     }
 
-    // cluster pairs: A owned; B == A, owned B > A, or ghost B; boxes within cut + skin
-    first.assign(nclocal + 1, 0);
-    jc.clear();
-    jrule.clear();
-    for (int A = 0; A < nclocal; ++A) {
+    // cluster pairs: A owned; B == A, owned B > A, or ghost B; boxes within cut + skin.
+    // A's j clusters appended to (jcv, rv)
+    auto list_of = [&](int A, std::vector<int> &jcv, std::vector<unsigned char> &rv) {
       const double *ba = &box[(std::size_t) 6 * A];
       const int ta = ctype[A];
       const int ca[3] = {cell_of(A, 0), cell_of(A, 1), cell_of(A, 2)};
-      const std::size_t start = jc.size();
+      const std::size_t start = jcv.size();
       for (int kz = std::max(0, ca[2] - 1); kz <= std::min(nc[2] - 1, ca[2] + 1); ++kz)
         for (int ky = std::max(0, ca[1] - 1); ky <= std::min(nc[1] - 1, ca[1] + 1); ++ky)
           for (int kx = std::max(0, ca[0] - 1); kx <= std::min(nc[0] - 1, ca[0] + 1); ++kx) {
@@ -152,16 +150,43 @@ namespace pairkernel {
                 if (bb[3] < ba[0] - skin) continue;    // every j below every i in x
                 rule = !(bb[0] > ba[3] + skin);        // not every j above every i
               }
-              jc.push_back(B);
-              jrule.push_back(rule);
+              jcv.push_back(B);
+              rv.push_back(rule);
             }
           }
       // in memory order, for the cache
-      std::vector<std::pair<int, unsigned char>> e(jc.size() - start);
-      for (std::size_t n = 0; n < e.size(); ++n) e[n] = {jc[start + n], jrule[start + n]};
+      std::vector<std::pair<int, unsigned char>> e(jcv.size() - start);
+      for (std::size_t n = 0; n < e.size(); ++n) e[n] = {jcv[start + n], rv[start + n]};
       std::sort(e.begin(), e.end());
-      for (std::size_t n = 0; n < e.size(); ++n) jc[start + n] = e[n].first, jrule[start + n] = e[n].second;
-      first[A + 1] = (int) jc.size();
+      for (std::size_t n = 0; n < e.size(); ++n) jcv[start + n] = e[n].first, rv[start + n] = e[n].second;
+    };
+    // over nthreads chunks of A (the serial part of a re-neighbouring otherwise: 0.4 of a
+    // step on 2 threads with the paper's system), concatenated in order: the same list
+    const int nt = std::max(1, std::min(nthreads, nclocal));
+    std::vector<std::vector<int>> tjc(nt);
+    std::vector<std::vector<unsigned char>> trule(nt);
+    std::vector<int> count(nclocal);
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) num_threads(nt)
+#endif
+    for (int t = 0; t < nt; ++t) {
+      const int a0 = (int) ((long long) nclocal * t / nt);
+      const int a1 = (int) ((long long) nclocal * (t + 1) / nt);
+      for (int A = a0; A < a1; ++A) {
+        const std::size_t before = tjc[t].size();
+        list_of(A, tjc[t], trule[t]);
+        count[A] = (int) (tjc[t].size() - before);
+      }
+    }
+    first.assign(nclocal + 1, 0);
+    for (int A = 0; A < nclocal; ++A) first[A + 1] = first[A] + count[A];
+    jc.clear();
+    jrule.clear();
+    jc.reserve(first[nclocal]);
+    jrule.reserve(first[nclocal]);
+    for (int t = 0; t < nt; ++t) {
+      jc.insert(jc.end(), tjc[t].begin(), tjc[t].end());
+      jrule.insert(jrule.end(), trule[t].begin(), trule[t].end());
     }
   }
 

@@ -32,10 +32,11 @@ namespace pairkernel {
     // x, type: LAMMPS' arrays (nall atoms, the first nlocal owned); typeflag[t]:
     // type t takes part; interact[ti][tj], cut[ti][tj]: the type pairs of the style;
     // newton: newton_pair (on: each owned-ghost pair on one rank only, by the rule
-    // of pair_asph_kernel.h)
+    // of pair_asph_kernel.h); nthreads: OpenMP threads for the cluster-pair search (the
+    // list is the same for any count)
     void build(const double *const *x, const int *type, int nlocal, int nall,
                const int *typeflag, int *const *interact, const double *const *cut, double skin,
-               int newton);
+               int newton, int nthreads = 1);
 
     int nclocal = 0, nclus = 0;     // owned clusters [0, nclocal), then ghost ones
     std::vector<int> perm;          // nclus x W: atom index of each lane, -1 = padding
