@@ -180,13 +180,20 @@ namespace pairkernel {
     }
     first.assign(nclocal + 1, 0);
     for (int A = 0; A < nclocal; ++A) first[A + 1] = first[A] + count[A];
-    jc.clear();
-    jrule.clear();
-    jc.reserve(first[nclocal]);
-    jrule.reserve(first[nclocal]);
-    for (int t = 0; t < nt; ++t) {
-      jc.insert(jc.end(), tjc[t].begin(), tjc[t].end());
-      jrule.insert(jrule.end(), trule[t].begin(), trule[t].end());
+    if (nt == 1) {    // (no copy: the list is 50 MB with the paper's system)
+      jc.swap(tjc[0]);
+      jrule.swap(trule[0]);
+    } else {
+      jc.clear();
+      jrule.clear();
+      jc.reserve(first[nclocal]);
+      jrule.reserve(first[nclocal]);
+      for (int t = 0; t < nt; ++t) {
+        jc.insert(jc.end(), tjc[t].begin(), tjc[t].end());
+        jrule.insert(jrule.end(), trule[t].begin(), trule[t].end());
+        std::vector<int>().swap(tjc[t]);
+        std::vector<unsigned char>().swap(trule[t]);
+      }
     }
   }
 
