@@ -37,6 +37,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <initializer_list>
 #include <type_traits>
 
@@ -251,19 +252,32 @@ namespace pairkernel {
         const double *__restrict pb = s.cdata + (std::size_t) B * NF * W;
         const T *__restrict pbt = tdata + (std::size_t) B * NF * W;
         double *__restrict ab = acc + (std::size_t) B * NACC * W;
+        // R > 1: the next j cluster's T block and x, which its copies below read first
+        // (loop bench 1.01-1.03x)
+        if (R > 1 && q + 1 < qe) {
+          const int Bn = s.jc[q + 1];
+          const char *nt = (const char *) (tdata + (std::size_t) Bn * NF * W);
+          for (int o = 0; o < (int) (NF * W * sizeof(T)); o += 64) __builtin_prefetch(nt + o);
+          const char *nx = (const char *) (s.cdata + ((std::size_t) Bn * NF + X) * W);
+          for (int o = 0; o < (int) (3 * W * sizeof(double)); o += 64) __builtin_prefetch(nx + o);
+        }
         const double cs = cutsqa[s.ctype[B]];
         const bool self = B == A, ghost = B >= s.nclocal;
         const bool rule = NEWTON && s.jrule[q];    // the per-lane rule for ghosts
         const double wcount = (NEWTON || !ghost) ? 2.0 : 1.0;
         if constexpr (R > 1) {
+          // (copies a field at a time: as element loops GCC unrolled them into scalar
+          // moves; as dst[l] = src[l % W] it made gathers; a vector shuffle of the W
+          // lanes into 2W was no faster than two copies. Only the double j sums that the
+          // passes write, force and virial, are zeroed and folded. The copies, zeroing
+          // and folds were 30 % of the AVX-512 float loop's time at 16 um before)
           for (int f = 0; f < NF; ++f)
-            for (int h = 0; h < R; ++h)
-              for (int l = 0; l < W; ++l) jexp[f][h * W + l] = pbt[f * W + l];
+            for (int h = 0; h < R; ++h) std::memcpy(&jexp[f][h * W], pbt + f * W, sizeof(T) * W);
           for (int k = 0; k < 3; ++k)
             for (int h = 0; h < R; ++h)
-              for (int l = 0; l < W; ++l) jxp[k][h * W + l] = pb[(X + k) * W + l];
+              std::memcpy(&jxp[k][h * W], pb + (X + k) * W, sizeof(double) * W);
           for (int k = 0; k < NA; ++k)
-            for (int l = 0; l < P; ++l) jt[k][l] = 0.0;
+            if (k < ADRHO || k >= QA) std::memset(&jt[k][0], 0, sizeof(double) * P);
         }
         if constexpr (MIX)
           for (int k = 0; k < NJQ; ++k)
@@ -452,15 +466,21 @@ namespace pairkernel {
             }
           }
         }
-        if constexpr (R > 1)    // the j sums of the passes into the cluster's lanes
-          for (int k = 0; k < NA; ++k)
-            if (k < ADRHO || k >= QA)
-              for (int l = 0; l < W; ++l) ab[k * W + l] += jt[k][l] + jt[k][W + l];
+        if constexpr (R > 1) {    // the j sums of the passes into the cluster's lanes
+          auto fold = [&](int k) {
+#pragma omp simd
+            for (int l = 0; l < W; ++l) ab[k * W + l] += jt[k][l] + jt[k][W + l];
+          };
+          for (int k = 0; k < ADRHO; ++k) fold(k);
+          for (int k = QA; k < NA; ++k) fold(k);
+        }
         if constexpr (MIX)
           for (int k = 0; k < NJQ; ++k)
+#pragma omp simd
             for (int l = 0; l < W; ++l)
+              // (R > 1: the two halves added in float first, one convert instead of two)
               ab[(ADRHO + k) * W + l] +=
-                  (double) jtq[k][l] + (R > 1 ? (double) jtq[k][(W + l) % P] : 0.0);
+                  R > 1 ? (double) (jtq[k][l] + jtq[k][(W + l) & (P - 1)]) : (double) jtq[k][l];
         if constexpr (MIX)
           if ((q - qb) % QFLUSH == QFLUSH - 1 || q == qe - 1) {
             for (; qrun != 0; qrun &= qrun - 1) {
