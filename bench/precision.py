@@ -71,8 +71,11 @@ def friction(build, prec, us, np_, work):
                       ASPHTRIBO_SOURCE=SRC, ASPHTRIBO_BUILD=build, ASPHTRIBO_PRECISION=prec,
                       OMP_NUM_THREADS="1")
     from asph_testutil import run_smooth_example
+    # (the switch, not only $ASPHTRIBO_PRECISION: examples/common gives the keyword,
+    # which wins over the variable)
     return run_smooth_example(os.path.join(work, prec), ("reading", "paper-numbers", "load",
-                              284, "slide", us, "rsteps", 0), np=np_, timeout=7200)
+                              284, "slide", us, "rsteps", 0, "precision", prec), np=np_,
+                              timeout=7200)
 
 
 def friction_table(build, us, np_):

@@ -9,6 +9,7 @@ Run it alone with
 """
 
 import os
+import re
 import shutil
 import sys
 
@@ -115,6 +116,26 @@ def test_shift_moves_the_reference_positions_too(starts):
     dx, body = first_row(starts["dx"]), first_row(starts["body"])
     assert dx["c_en[6]"] == pytest.approx(0.0, abs=1e-9)
     assert dx["c_fric[2]"] != pytest.approx(body["c_fric[2]"], rel=1e-3)
+
+
+def test_precision_switch_reaches_the_pair_style(starts, tmp_path):
+    """-var precision mixed: pair asph runs in mixed (its own log line, not the echo of
+    the command), and after the first steps the forces over the slider agree with
+    double's to 1e-6 of F_nor and the internal energy U (c_en[5], the pair's work on
+    the slider's strain) to 1e-5 of itself, without being the same number."""
+    mixed = slide(str(tmp_path), "mixed", "reading", "literal", "precision", "mixed",
+                  "slide", 0.001, "rsteps", 0, "every", 1, np_=1)
+    line = re.compile(r"vector loop: \w+, precision (\w+)")
+    assert set(line.findall(open(mixed).read())) == {"mixed"}
+    assert set(line.findall(open(starts["body"]).read())) == {"double"}
+    m, d = tables(mixed)[-1], tables(starts["body"])[-1]
+    assert m["columns"] == d["columns"] and len(m["data"]) == len(d["data"])
+    rm, rd = dict(zip(m["columns"], m["data"][-1])), dict(zip(d["columns"], d["data"][-1]))
+    print({k: (rd[k], rm[k] - rd[k]) for k in rd})
+    for k in ("c_fric[1]", "c_fric[2]", "c_fall[1]", "c_fall[2]"):
+        assert abs(rm[k] - rd[k]) < 1e-6 * abs(rd["c_fric[2]"]), k
+    assert rd["c_en[5]"] > 0 and rm["c_en[5]"] != rd["c_en[5]"]
+    assert rm["c_en[5]"] == pytest.approx(rd["c_en[5]"], rel=1e-5)
 
 
 def test_literal_mu_scales_with_K_over_Kc(tmp_path):
