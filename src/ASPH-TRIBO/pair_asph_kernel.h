@@ -254,13 +254,15 @@ namespace pairkernel {
         double *__restrict ab = acc + (std::size_t) B * NACC * W;
         // R > 1: the next j cluster's T block and x, which its copies below read first
         // (loop bench 1.01-1.03x)
-        if (R > 1 && q + 1 < qe) {
-          const int Bn = s.jc[q + 1];
-          const char *nt = (const char *) (tdata + (std::size_t) Bn * NF * W);
-          for (int o = 0; o < (int) (NF * W * sizeof(T)); o += 64) __builtin_prefetch(nt + o);
-          const char *nx = (const char *) (s.cdata + ((std::size_t) Bn * NF + X) * W);
-          for (int o = 0; o < (int) (3 * W * sizeof(double)); o += 64) __builtin_prefetch(nx + o);
-        }
+        if constexpr (R > 1)
+          if (q + 1 < qe) {
+            const int Bn = s.jc[q + 1];
+            const char *nt = (const char *) (tdata + (std::size_t) Bn * NF * W);
+            for (int o = 0; o < (int) (NF * W * sizeof(T)); o += 64) __builtin_prefetch(nt + o);
+            const char *nx = (const char *) (s.cdata + ((std::size_t) Bn * NF + X) * W);
+            for (int o = 0; o < (int) (3 * W * sizeof(double)); o += 64)
+              __builtin_prefetch(nx + o);
+          }
         const double cs = cutsqa[s.ctype[B]];
         const bool self = B == A, ghost = B >= s.nclocal;
         const bool rule = NEWTON && s.jrule[q];    // the per-lane rule for ghosts
@@ -479,8 +481,10 @@ namespace pairkernel {
 #pragma omp simd
             for (int l = 0; l < W; ++l)
               // (R > 1: the two halves added in float first, one convert instead of two)
-              ab[(ADRHO + k) * W + l] +=
-                  R > 1 ? (double) (jtq[k][l] + jtq[k][(W + l) & (P - 1)]) : (double) jtq[k][l];
+              if constexpr (R > 1)
+                ab[(ADRHO + k) * W + l] += (double) (jtq[k][l] + jtq[k][W + l]);
+              else
+                ab[(ADRHO + k) * W + l] += (double) jtq[k][l];
         if constexpr (MIX)
           if ((q - qb) % QFLUSH == QFLUSH - 1 || q == qe - 1) {
             for (; qrun != 0; qrun &= qrun - 1) {
