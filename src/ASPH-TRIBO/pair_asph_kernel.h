@@ -479,12 +479,13 @@ namespace pairkernel {
         if constexpr (MIX)
           for (int k = 0; k < NJQ; ++k)
 #pragma omp simd
-            for (int l = 0; l < W; ++l)
+            for (int l = 0; l < W; ++l) {
               // (R > 1: the two halves added in float first, one convert instead of two)
               if constexpr (R > 1)
                 ab[(ADRHO + k) * W + l] += (double) (jtq[k][l] + jtq[k][W + l]);
               else
                 ab[(ADRHO + k) * W + l] += (double) jtq[k][l];
+            }
         if constexpr (MIX)
           if ((q - qb) % QFLUSH == QFLUSH - 1 || q == qe - 1) {
             for (; qrun != 0; qrun &= qrun - 1) {
