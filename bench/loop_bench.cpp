@@ -19,11 +19,34 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <new>
 #include <random>
 #include <vector>
 
 namespace am = asphtribo::math;
 namespace pk = asphtribo::pairkernel;
+
+namespace {
+// 64-byte aligned storage, as pair_style asph gets from LAMMPS' Memory::smalloc (a
+// posix_memalign to LAMMPS_MEMALIGN = 64, CMake's default): a std::vector's large blocks
+// start 16 bytes past a cache line here, so that every 64-byte load of a block or a sum
+// would straddle two lines (the AVX-512 double loop 1.04-1.17x slower so)
+template <typename T> struct Aligned64 {
+  using value_type = T;
+  Aligned64() = default;
+  template <typename U> Aligned64(const Aligned64<U> &) {}
+  T *allocate(std::size_t n)
+  {
+    void *p = nullptr;
+    if (posix_memalign(&p, 64, n * sizeof(T))) throw std::bad_alloc();
+    return static_cast<T *>(p);
+  }
+  void deallocate(T *p, std::size_t) { std::free(p); }
+  template <typename U> bool operator==(const Aligned64<U> &) const { return true; }
+  template <typename U> bool operator!=(const Aligned64<U> &) const { return false; }
+};
+template <typename T> using AlignedVector = std::vector<T, Aligned64<T>>;
+}    // namespace
 
 int main(int argc, char **argv)
 {
@@ -68,8 +91,8 @@ int main(int argc, char **argv)
   cl.build(xp.data(), type.data(), n, n, typeflag, interact, cutp, 0.3, 1);
 
   // the blocks: sigma/rho^2 compressive with some shear, c, rho and m the same for all
-  std::vector<double> cdata((std::size_t) cl.nclus * pk::NF * pk::W);
-  std::vector<float> cdataf(cdata.size());
+  AlignedVector<double> cdata((std::size_t) cl.nclus * pk::NF * pk::W);
+  AlignedVector<float> cdataf(cdata.size());
   for (int c = 0; c < cl.nclus; ++c) {
     double *blk = &cdata[(std::size_t) c * pk::NF * pk::W];
     pk::pack_cluster(cl, c, blk, [&](double *b, int l, int i) {
@@ -97,7 +120,7 @@ int main(int argc, char **argv)
       }
     }
 
-  std::vector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::W);
+  AlignedVector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::W);
   double best = 1e30;
   pk::Counts cnt{};
   for (int r = 0; r < reps; ++r) {

@@ -124,7 +124,10 @@ void PairASPH::grow_thread_buffers(int nth, size_t stride)
 {
   if (tbuf && tbuf_threads >= nth && tbuf_stride >= stride) return;
   memory->sfree(tbuf);
-  tbuf_stride = stride + stride / 8;    // room to grow
+  // room to grow, rounded up to whole 64-byte lines: each thread's buffer then starts on
+  // a line, as the first does (smalloc aligns to LAMMPS_MEMALIGN), so that no vector sum
+  // of a cluster straddles two lines
+  tbuf_stride = (stride + stride / 8 + 7) / 8 * 8;
   tbuf_threads = std::max(nth, tbuf_threads);
   tbuf = (double *) memory->smalloc((bigint) tbuf_threads * tbuf_stride * sizeof(double),
                                     "pair:asph:tbuf");
