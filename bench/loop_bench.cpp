@@ -30,7 +30,7 @@ namespace {
 // 64-byte aligned storage, as pair_style asph gets from LAMMPS' Memory::smalloc (a
 // posix_memalign to LAMMPS_MEMALIGN = 64, CMake's default): a std::vector's large blocks
 // start 16 bytes past a cache line here, so that every 64-byte load of a block or a sum
-// would straddle two lines (the AVX-512 double loop 1.04-1.17x slower so)
+// would straddle two lines (the AVX-512 double loop up to 1.18x slower so)
 template <typename T> struct Aligned64 {
   using value_type = T;
   Aligned64() = default;
