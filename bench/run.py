@@ -25,7 +25,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.realpath(__file__))
 SRC = os.path.dirname(HERE)
 
-# CG alpha-SiO2 cell, model.md 9: l_a = (0.7374,0,0), l_b = (-0.3687,0.7374,0),
+# CG alpha-SiO2 cell, doc/model.md section 9: l_a = (0.7374,0,0), l_b = (-0.3687,0.7374,0),
 # l_c = (0,0,0.7373) um; as an orthogonal lattice with a 2-site basis (same sites).
 LA, LB, LC, MASS, RHO = 0.7374, 0.7374, 0.7373, 1.061, 2.648
 SHEAR = 4.691e7

@@ -3,7 +3,7 @@
 
    Equation numbers are those of Le Van Sang, Sugimura, Washizu, "Friction of
    the microscale silica ... adaptive smoothed particle hydrodynamics"; the
-   errata are those listed in the project's model specification (model.md).
+   errata are those listed in doc/model.md (section 13).
 
    Tensor layout (the only place it is written down):
      G  full 3x3, row-major, double[9]:   G[3*a + b] = G^ab
@@ -155,7 +155,7 @@ inline KernelPair kernel_pair(const KernelSide &si, const KernelSide &sj)
   return {0.5 * (si.W + sj.W), 0.5 * (si.gradW + sj.gradW)};
 }
 
-// ---------------------------------------------------------------- EOS (eq. 12 text, model.md 4)
+// ---------------------------------------------------------------- EOS (eq. 12 text, doc/model.md section 4)
 
 inline double eos_pressure(double h_cr, double rho, double u) { return (h_cr - 1.0) * rho * u; }
 
@@ -177,7 +177,7 @@ inline double eos_sound_speed(double h_cr, double rho, double p)
 struct ViscParams {
   double alpha_Pi;    // paper: 2
   double beta_Pi;     // paper: 5
-  double eps;         // the paper's "very small parameter" (model.md 4: default 0.01)
+  double eps;         // the paper's "very small parameter" (doc/model.md section 4: default 0.01)
 };
 
 inline double visc_mu(const Vec3 &vij, const Vec3 &eta, double eps)

@@ -74,7 +74,7 @@ namespace pairmath {
 
 namespace params {
 
-  // material and model parameters (pair_style asph keywords, model.md 2-5)
+  // material and model parameters (pair_style asph keywords, doc/model.md sections 2-5)
   struct Params {
     double alpha_W;     // kernel exponent, eq. 10
     double h_cr;        // heat capacity ratio of the EOS, p = (h_cr - 1) rho u
@@ -90,7 +90,7 @@ namespace params {
   enum { VISC_PAPER = 0, VISC_DISSIPATIVE = 1 };
   enum { PRECISION_DOUBLE = 0, PRECISION_MIXED = 1 };
 
-  // defaults: the paper's values, eps of model.md 4; shear, eta_cut < 0: not set yet
+  // defaults: the paper's values, eps of doc/model.md section 4; shear, eta_cut < 0: not set yet
   constexpr Params DEFAULTS = {0.1,  1.4,  2.0, 5.0, 0.01, -1.0, -1.0, VISC_DISSIPATIVE,
                                PRECISION_DOUBLE};
   static_assert(sizeof(Params) == 7 * sizeof(double) + 8, "Params: the restart layout");

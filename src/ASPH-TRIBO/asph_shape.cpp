@@ -85,7 +85,7 @@ void ASPHShape::command(int narg, char **arg)
     }
   }
 
-  // eq. 8 with T of eq. 9 as corrected in model.md 7 (element (3,1))
+  // eq. 8 with T of eq. 9 as corrected in doc/model.md section 7 (element (3,1))
   const am::Mat3 G = am::shape_G(val[0], val[1], val[2], val[3], val[4], val[5]);
   double g9[9];
   am::store_mat9(G, g9);
@@ -127,7 +127,7 @@ void ASPHShape::command(int narg, char **arg)
   for (int a = 0; a < 3; ++a)
     msg += fmt::format("{}{:.10g} {:.10g} {:.10g}", a ? "; " : " ", G(a, 0), G(a, 1), G(a, 2));
   // the real-space ellipsoid |G r| = 1 has semi-axes 1/lambda_i(G); the pair
-  // style's truncated kernel reaches eta_cut times the largest (model.md 2)
+  // style's truncated kernel reaches eta_cut times the largest (doc/model.md section 2)
   msg += fmt::format(" ] (1/length)\n  largest kernel semi-axis 1/lambda_min(G) = {:.10g} "
                      "(length; the truncated kernel reaches eta_cut times this)\n",
                      am::cutoff_semi_axis(G, 1.0));

@@ -4,7 +4,7 @@
    asph_shape group-ID G11 G22 G33 phi psi theta [rho value] [u value] [x0 yes|no]
 
    Sets the kernel tensor of every atom of the group to
-   G = T^T diag(G11, G22, G33) T  (paper eq. 7-9, with model.md 7's erratum of
+   G = T^T diag(G11, G22, G33) T  (paper eq. 7-9, with doc/model.md section 7's erratum of
    the (3,1) element of T), and optionally the initial rho, u and x0.
 ------------------------------------------------------------------------- */
 

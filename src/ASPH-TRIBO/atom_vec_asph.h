@@ -1,6 +1,6 @@
 /* ASPH-TRIBO: atom style asph.
 
-   Per-atom state of an ASPH solid (model.md 1), kept in arrays that LAMMPS'
+   Per-atom state of an ASPH solid (doc/model.md section 1), kept in arrays that LAMMPS'
    Atom class already declares, so that they migrate, reach ghosts and go into
    restart and data files through LAMMPS' generic AtomVec machinery:
      rho   density                       atom->rho

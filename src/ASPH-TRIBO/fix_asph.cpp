@@ -508,7 +508,7 @@ double FixASPH::compute_scalar()
   return dt_cfl;
 }
 
-// 0: internal energy sum m u, 1: kinetic energy sum m v^2/2, 2: their sum (model.md 3),
+// 0: internal energy sum m u, 1: kinetic energy sum m v^2/2, 2: their sum (doc/model.md section 3),
 // 3: faults detected so far (faults warn), 4: energy given to atoms outside the group
 // (cumulative), 5: viscous heating (cumulative)
 double FixASPH::compute_vector(int n)

@@ -1,6 +1,6 @@
 /* ----------------------------------------------------------------------
    ASPH-TRIBO: pair style asph; see pair_asph.h and doc/pair_asph.md.
-   Equation numbers are the paper's, errata those of model.md.
+   Equation numbers are the paper's, errata those of doc/model.md.
 ------------------------------------------------------------------------- */
 
 #include "pair_asph.h"

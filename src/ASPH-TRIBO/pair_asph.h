@@ -1,5 +1,5 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   ASPH-TRIBO: pair style asph, the adaptive SPH solid of model.md 2-6.
+   ASPH-TRIBO: pair style asph, the adaptive SPH solid of doc/model.md sections 2-6.
 
    One pass over a half neighbour list gives the forces (eq. 2), drho/dt
    (eq. 1), du/dt (eq. 3) and the velocity gradient L (eq. 5, 15); after L is

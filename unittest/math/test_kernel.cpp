@@ -151,7 +151,7 @@ TEST(KernelTruncation, CutoffAndSemiAxis)
   const KernelParams k = kernel_params(ALPHA_W);
   const Mat3 G = shape_G(0.2, 0.2, 0.05, 0.0, 0.0, 0.0);    // the paper's flatter shape
   const double semi = cutoff_semi_axis(G, ec);
-  EXPECT_NEAR(semi, ec / 0.05, 1e-12);    // ~68.6 um along z (model.md 2)
+  EXPECT_NEAR(semi, ec / 0.05, 1e-12);    // ~68.6 um along z (doc/model.md section 2)
   const double detG = G.determinant();
   const Vec3 ez(0.0, 0.0, 1.0);
   EXPECT_GT(kernel_side(k, G, detG, (semi * 0.999) * ez).W, 0.0);

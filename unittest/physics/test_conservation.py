@@ -1,4 +1,4 @@
-"""Conservation laws of pair_style asph + fix asph (model.md 3-4):
+"""Conservation laws of pair_style asph + fix asph (doc/model.md sections 3-4):
 linear momentum to round-off, total energy E = sum m (v^2/2 + u) with an error
 of the integrator only (shrinking like dt^2), and an artificial viscosity that
 turns kinetic into internal energy (the Pi sign erratum of eq. 2-3)."""
@@ -140,7 +140,7 @@ def test_dissipative_viscosity_never_heats_kinetic_energy_with_anisotropic_G():
 
 
 def rotation(phi, psi, theta):
-    """T of eq. 9 with model.md 7's erratum, angles in degrees (T = Rx(theta) Ry(psi) Rz(phi))."""
+    """T of eq. 9 with doc/model.md section 7's erratum, angles in degrees (T = Rx(theta) Ry(psi) Rz(phi))."""
     f, p, t = np.radians([phi, psi, theta])
     rz = np.array([[np.cos(f), np.sin(f), 0], [-np.sin(f), np.cos(f), 0], [0, 0, 1]])
     ry = np.array([[np.cos(p), 0, -np.sin(p)], [0, 1, 0], [np.sin(p), 0, np.cos(p)]])

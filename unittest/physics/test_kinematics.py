@@ -1,6 +1,6 @@
 """Kinematics of pair_style asph + fix asph in imposed velocity fields, compared
 with closed forms in the bulk of a block (atoms whose kernel ellipsoid lies inside
-the block), model.md 3, 5, 6:
+the block), doc/model.md sections 3, 5, 6:
   - affine v = A x: L = A (eq. 5), drho/dt = -rho tr(A) (eq. 1, sign erratum);
   - uniform compression along z: G(t)^2 = F^-T G0^2 F^-1 (eq. 4-6), G_33 grows;
   - rigid rotation of a pre-stressed body: S rotates as Q S Q^T (eq. 14, Jaumann).

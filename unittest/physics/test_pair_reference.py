@@ -1,4 +1,4 @@
-"""pair_style asph against a plain numpy transcription of model.md 2-6 (written
+"""pair_style asph against a plain numpy transcription of doc/model.md sections 2-6 (written
 here, independently of asph_math.h) for a small random cluster: two atom types
 of different mass, per-atom different anisotropic G, rho, u, S and velocities,
 approaching and separating pairs. Compared: f (eq. 2), drho/dt (eq. 1),

@@ -1,6 +1,6 @@
 """pair_style asph at run setup: the log of the largest kernel semi-axis and of the
 neighbour counts (checked against numpy, on 1 and 2 ranks), the warning when the
-pair cutoff truncates the kernel ellipsoid (model.md 2), and the material file
+pair cutoff truncates the kernel ellipsoid (doc/model.md section 2), and the material file
 (potentials/SiO2_alpha.asph) giving the same model as the keywords."""
 
 import os

@@ -1,7 +1,7 @@
-"""asph_shape: G = T^T diag(G11, G22, G33) T (paper eq. 7-9, model.md 7 erratum),
+"""asph_shape: G = T^T diag(G11, G22, G33) T (paper eq. 7-9, doc/model.md section 7 erratum),
 the rho/u/x0 keywords, the group restriction, the log and every bad argument.
 
-The reference T is written here from model.md 7, independently of asph_math.h."""
+The reference T is written here from doc/model.md section 7, independently of asph_math.h."""
 
 import re
 
@@ -15,7 +15,7 @@ from asph_testutil import block_script, expect_error, new_lammps, run_lmp
 
 def T_eq9(phi, psi, theta, printed=False):
     """Eq. 9, angles in degrees. printed=False: element (3,1) corrected to
-    cos(theta) sin(psi) cos(phi) + sin(theta) sin(phi) (model.md 7); printed=True:
+    cos(theta) sin(psi) cos(phi) + sin(theta) sin(phi) (doc/model.md section 7); printed=True:
     the paper's sin(theta) sin(psi) cos(phi) + sin(theta) sin(phi)."""
     f, p, t = np.radians([phi, psi, theta])
     cf, sf, cp, sp, ct, st = np.cos(f), np.sin(f), np.cos(p), np.sin(p), np.cos(t), np.sin(t)
@@ -63,7 +63,7 @@ def test_reference_T_is_the_rotation_of_model_md():
         np.testing.assert_allclose(T @ T.T, np.eye(3), atol=1e-15)
         np.testing.assert_allclose(T, Rx(theta) @ Ry(psi) @ Rz(phi), atol=1e-15)
     bad = T_eq9(10, 25, 60, printed=True)
-    assert np.abs(bad @ bad.T - np.eye(3)).max() > 0.1     # model.md 7: 0.14
+    assert np.abs(bad @ bad.T - np.eye(3)).max() > 0.1     # doc/model.md section 7: 0.14
 
 
 @pytest.mark.parametrize("g", SHAPES)

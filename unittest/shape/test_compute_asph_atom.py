@@ -1,5 +1,5 @@
 """compute asph/atom: 23 per-atom columns against the per-atom arrays read through
-the Python module, p and c of the ideal-gas EOS (model.md 4), kernel semi-axes,
+the Python module, p and c of the ideal-gas EOS (doc/model.md section 4), kernel semi-axes,
 group restriction, dump custom, compute reduce, 1 vs 2 MPI ranks, bad arguments."""
 
 import re

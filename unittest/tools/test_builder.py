@@ -29,7 +29,7 @@ def min_image(d, L):
 def test_cell_holds_one_particle_of_the_right_density():
     assert B.cell_volume() == pytest.approx(0.7374 * 0.7374 * 0.7373, rel=1e-12)
     assert B.MASS / B.cell_volume() == pytest.approx(2.648, rel=1e-3)   # 2.6465
-    assert np.linalg.norm(B.L_B) == pytest.approx(0.8245, abs=1e-4)     # model.md 9 note
+    assert np.linalg.norm(B.L_B) == pytest.approx(0.8245, abs=1e-4)     # doc/model.md section 9, the lattice
     ang = math.degrees(math.acos(B.L_A @ B.L_B / 0.7374 / np.linalg.norm(B.L_B)))
     assert ang == pytest.approx(116.57, abs=0.01)
 

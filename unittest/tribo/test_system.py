@@ -13,7 +13,7 @@ from lammps import LMP_STYLE_ATOM, LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY, LMP_TYPE_SC
 
 from asph_testutil import new_lammps, run_lmp
 
-A = 0.7374         # lattice spacing = |l_a| (model.md 9)
+A = 0.7374         # lattice spacing = |l_a| (doc/model.md section 9)
 K = 104.0          # PT spring, nN/um
 KC = 20.8          # K_x = K_y = K_z = 0.2 K
 RCUT = 1.0428      # sqrt(2) |l_a|
