@@ -105,7 +105,7 @@ void ComputeASPHAtom::compute_peratom()
     std::copy(stress[i], stress[i] + 6, out + 9);  // 10-15
     out[15] = rho[i];
     out[16] = esph[i];
-    // eq. 13's p and c (model.md 4): c = 0 at u = 0, and for an unset rho
+    // eq. 13's p and c (doc/model.md, section 4): c = 0 at u = 0, and for an unset rho
     const double p = am::eos_pressure(h_cr, rho[i], esph[i]);
     out[17] = p;
     out[18] = rho[i] > 0.0 ? am::eos_sound_speed(h_cr, rho[i], p) : 0.0;

@@ -1,7 +1,7 @@
-"""Slider/substrate systems of coarse-grained alpha-SiO2 (model.md 9), as LAMMPS data
+"""Slider/substrate systems of coarse-grained alpha-SiO2 (doc/model.md section 9), as LAMMPS data
 files for ``atom_style asph`` (units micro).
 
-Lattice. The coarse-grained (CG) cell is spanned by (model.md 9, paper sec. 2.2)
+Lattice. The coarse-grained (CG) cell is spanned by (doc/model.md section 9, paper sec. 2.2)
 
     l_a = (0.7374, 0, 0),  l_b = (-0.3687, 0.7374, 0),  l_c = (0, 0, 0.7373)  um
 
@@ -21,7 +21,7 @@ spacings (21.3839 = 29 x 0.737378, 36.1315 = 49 x 0.737378, 6.6356 = 9 x 0.73729
 the unrounded n_y b_2 and n_z c), and its x sizes are not (33.7306 / 0.7374 = 45.74,
 79.1151 / 0.7374 = 107.29). The paper's counts 9000 = 30 x 30 x 10 and
 40000 = 80 x 50 x 10 fit its y and z sizes but not its x sizes; the builder builds what
-the sizes say and reports both (model.md 9: the counts do not follow exactly).
+the sizes say and reports both (doc/model.md section 9: the counts do not follow exactly).
 
 Contact. The substrate is the lower body (periodic in x and y, its lowest layer held
 fixed); the slider is a finite block above it, centred in x and y, on the same lattice
@@ -29,7 +29,7 @@ fixed); the slider is a finite block above it, centred in x and y, on the same l
 distance between facing particles, |l_c| by default (the paper's "initial distance").
 
 Sinusoidal contact (paper Fig. 5): z = N_am |l_c| sin(2 pi y / (N_wl |l_b|)), with
-|l_b| = 0.7374 um (the paper's value, = the row spacing l_b_y; model.md 9 lattice
+|l_b| = 0.7374 um (the paper's value, = the row spacing l_b_y; doc/model.md section 9 lattice
 notes), y from the box's lower y edge. The paper gives this one profile for "the
 contact" of its gouge-like systems, so by default (``rough="both"``) both facing
 surfaces carry it: the lattice is cut along z_s(y) = z_m + N_am |l_c| sin(...), sites
@@ -66,13 +66,13 @@ import os
 
 import numpy as np
 
-# model.md 9 (micro units: um, pg)
+# doc/model.md section 9 (micro units: um, pg)
 L_A = np.array([0.7374, 0.0, 0.0])
 L_B = np.array([-0.3687, 0.7374, 0.0])
 L_C = np.array([0.0, 0.0, 0.7373])
 MASS = 1.061           # pg, one CG particle
 RHO = 2.648            # pg/um^3 (g/cm^3)
-U_DEFAULT = 0.0        # the paper gives no initial u (model.md 4); asph_shape doc uses 0
+U_DEFAULT = 0.0        # the paper gives no initial u (doc/model.md section 4); asph_shape doc uses 0
 R_CUT = math.sqrt(2.0) * 0.7374
 B_PAPER = 0.7374       # the paper's |l_b| in the sinusoid (= L_B[1])
 
@@ -342,7 +342,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(
         prog="asph-build",
         description="Build a slider/substrate system of coarse-grained alpha-SiO2 "
-        "(one CG particle per cell l_a, l_b, l_c of model.md 9; mass 1.061 pg) and write "
+        "(one CG particle per cell l_a, l_b, l_c of doc/model.md section 9; mass 1.061 pg) and write "
         "a LAMMPS data file for atom_style asph (units micro) plus an include file of "
         "group commands. Atom types: 1 substrate bulk, 2 substrate contact layer, "
         "3 substrate fixed bottom layer, 4 slider bulk, 5 slider contact layer.",
