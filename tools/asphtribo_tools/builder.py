@@ -42,6 +42,9 @@ site is the highest lattice site below z_s(y). z_m = (nz_sub - 1/2) |l_c| above 
 bottom layer, so nz_sub is the substrate's thickness at the mean plane (its thickness
 everywhere when smooth); nz_slider is the slider's thickness where it is thinnest
 (everywhere when its lower surface is flat).
+``wave_axis="x"`` turns the same wave to run along x, the sliding direction:
+z = N_am |l_c| sin(2 pi x / (N_wl |l_a|)), sampled at each column (crests across the
+sliding direction, not the paper's); the box must hold whole wavelengths in x.
 
 Atom types:
 
@@ -115,11 +118,13 @@ def size_from_um(lengths):
     return tuple(out)
 
 
-def sinusoid(y, n_am, n_wl):
-    """The paper's profile N_am |l_c| sin(2 pi y / (N_wl |l_b|)), um."""
+def sinusoid(y, n_am, n_wl, axis="y"):
+    """The paper's profile N_am |l_c| sin(2 pi y / (N_wl |l_b|)), um; with axis "x"
+    the same wave along x, N_am |l_c| sin(2 pi x / (N_wl |l_a|)) (y is then x)."""
     if n_am == 0:
         return np.zeros_like(np.asarray(y, dtype=float))
-    return n_am * C_Z * np.sin(2.0 * np.pi * np.asarray(y, dtype=float) / (n_wl * B_PAPER))
+    unit = B_PAPER if axis == "y" else A_X
+    return n_am * C_Z * np.sin(2.0 * np.pi * np.asarray(y, dtype=float) / (n_wl * unit))
 
 
 class System:
@@ -136,7 +141,8 @@ class System:
 
 
 def build(slider=(30, 30, 10), substrate=(80, 50, 10), n_am=0.0, n_wl=None,
-          rough="both", gap=None, contact_layers=1, zpad=None, center=True):
+          rough="both", gap=None, contact_layers=1, zpad=None, center=True,
+          wave_axis="y"):
     """Build the system. slider, substrate: (nx, ny, nz) site counts.
     n_am, n_wl: the sinusoid (n_am = 0: smooth). rough: 'both' | 'substrate' | 'slider'.
     gap: vertical distance between facing particles (um, default |l_c|).
@@ -173,24 +179,41 @@ def build(slider=(30, 30, 10), substrate=(80, 50, 10), n_am=0.0, n_wl=None,
         raise BuildError("N_am %r: must be >= 0" % (n_am,))
     if n_am > 0 and (n_wl is None or not (float(n_wl) > 0)):
         raise BuildError("N_wl %r: a sinusoidal contact needs N_wl > 0" % (n_wl,))
+    if wave_axis not in ("x", "y"):
+        raise BuildError("wave axis %r: must be x or y" % (wave_axis,))
+    if (n_am > 0 and wave_axis == "x"
+            and abs(nxs / float(n_wl) - round(nxs / float(n_wl))) > 1e-9):
+        raise BuildError("a wave along x must be periodic in the box: NX_sub = %d sites "
+                         "is not a whole number of wavelengths N_wl = %g |l_a|"
+                         % (nxs, float(n_wl)))
 
     Lx, Ly = nxs * A_X, nys * B_Y
     jrows = np.arange(nys)
     yrow = (jrows + 0.5) * B_Y
-    # conformal profile: index of the highest substrate layer below z_s(y)
-    zs = (nzs - 0.5) * C_Z + sinusoid(yrow, n_am, n_wl)
+
+    def row_x(j, i_lo, n):
+        # sites of row j: x = i a + j b_x (mod Lx), shifted by a/4 off the box edge
+        frac = (0.25 - 0.5 * (j % 2)) % 1.0
+        return (np.arange(i_lo, i_lo + n) + frac) * A_X
+
+    # conformal profile, column by column (row j, site i): index of the highest
+    # substrate layer below z_s(y), or z_s(x) for the wave along x
+    xcol = np.array([row_x(j, 0, nxs) for j in jrows])
+    ycol = np.repeat(yrow[:, None], nxs, axis=1)
+    zs = (nzs - 0.5) * C_Z + sinusoid(xcol if wave_axis == "x" else ycol, n_am, n_wl,
+                                      wave_axis)
     p = np.ceil(zs / C_Z - 1e-9).astype(int) - 1
     if rough == "both":
         ktop, kbot = p, p + 1
     elif rough == "substrate":
-        ktop, kbot = p, np.full(nys, p.max() + 1)
+        ktop, kbot = p, np.full(p.shape, p.max() + 1)
     else:  # slider
-        ktop = np.full(nys, nzs - 1)
+        ktop = np.full(p.shape, nzs - 1)
         kbot = p - p.min() + nzs
     j0 = (nys - nyl) // 2 if center else 0
     i0 = (nxs - nxl) // 2 if center else 0
     srows = np.arange(j0, j0 + nyl)
-    ksl_top = int(kbot[srows].max()) + nzl - 1
+    ksl_top = int(kbot[j0:j0 + nyl, i0:i0 + nxl].max()) + nzl - 1
     if ktop.min() < 1:
         raise BuildError("substrate nz = %d layers is too thin for amplitude N_am = %g "
                          "(%.4g um): its surface reaches the fixed bottom layer; need "
@@ -198,46 +221,56 @@ def build(slider=(30, 30, 10), substrate=(80, 50, 10), n_am=0.0, n_wl=None,
 
     xs, ts = [], []
     shift = np.array([0.0, 0.0, gap - C_Z])
-
-    def row_x(j, i_lo, n):
-        # sites of row j: x = i a + j b_x (mod Lx), shifted by a/4 off the box edge
-        frac = (0.25 - 0.5 * (j % 2)) % 1.0
-        return (np.arange(i_lo, i_lo + n) + frac) * A_X
+    # the columns within r_cut in the plane: its own, the two beside it in its row and
+    # the two nearest in each neighbouring row (those are a/2 off in x: even rows meet
+    # sites i-1, i of the odd rows, odd rows sites i, i+1 of the even rows)
+    jj = np.arange(nys)[:, None, None]
+    ii = np.arange(nxs)[None, :, None]
+    dj = np.array([0, 0, 0, -1, -1, 1, 1])[None, None, :]
+    dio = np.array([0, -1, 1, 0, 1, 0, 1])[None, None, :] * (jj % 2)
+    die = np.array([0, -1, 1, -1, 0, -1, 0])[None, None, :] * (1 - jj % 2)
+    nb_j, nb_i = jj + dj, ii + dio + die                       # unwrapped
+    nb_jw, nb_iw = nb_j % nys, nb_i % nxs
+    in_rows = (nb_jw >= j0) & (nb_jw < j0 + nyl)               # rows under the slider
+    in_slider = (nb_j >= j0) & (nb_j < j0 + nyl) & (nb_i >= i0) & (nb_i < i0 + nxl)
+    big = np.iinfo(int).max // 2
+    sub_own = ktop[nb_jw, nb_iw].min(axis=2)
+    sub_other = np.where(in_rows, kbot[nb_jw, nb_iw], big).min(axis=2)
+    sl_own = np.where(in_slider, kbot[nb_jw, nb_iw], -big).max(axis=2)
+    sl_other = ktop[nb_jw, nb_iw].max(axis=2)
 
     # substrate
     for j in jrows:
         xr = row_x(j, 0, nxs)
-        own = [ktop[(j - 1) % nys], ktop[j], ktop[(j + 1) % nys]]
-        other = [kbot[jj % nys] for jj in (j - 1, j, j + 1) if j0 <= jj % nys < j0 + nyl]
-        for k in range(0, ktop[j] + 1):
+        for k in range(0, int(ktop[j].max()) + 1):
+            on = k <= ktop[j]
+            t = np.where((k > sub_own[j] - contact_layers)
+                         | (k > sub_other[j] - 1 - contact_layers), 2, 1)
             if k == 0:
-                t = 3
-            elif (any(k > kn - contact_layers for kn in own)
-                  or any(k > kn - 1 - contact_layers for kn in other)):
-                t = 2
-            else:
-                t = 1
-            xs.append(np.column_stack([xr, np.full(nxs, yrow[j]), np.full(nxs, k * C_Z)]))
-            ts.append(np.full(nxs, t))
+                t = np.full(nxs, 3)
+            xs.append(np.column_stack([xr, np.full(nxs, yrow[j]),
+                                       np.full(nxs, k * C_Z)])[on])
+            ts.append(t[on])
     nsub = sum(len(t) for t in ts)
     # slider
+    sl_cols = slice(i0, i0 + nxl)
     for j in srows:
         xr = row_x(j, i0, nxl)
-        own = [kbot[jj] for jj in (j - 1, j, j + 1) if j0 <= jj < j0 + nyl]
-        other = [ktop[jj % nys] for jj in (j - 1, j, j + 1)]
-        for k in range(kbot[j], ksl_top + 1):
-            t = 5 if (any(k < kn + contact_layers for kn in own)
-                      or any(k < kn + 1 + contact_layers for kn in other)) else 4
-            xs.append(np.column_stack([xr, np.full(nxl, yrow[j]), np.full(nxl, k * C_Z)])
-                      + shift)
-            ts.append(np.full(nxl, t))
+        kb = kbot[j, sl_cols]
+        for k in range(int(kb.min()), ksl_top + 1):
+            on = k >= kb
+            t = np.where((k < sl_own[j, sl_cols] + contact_layers)
+                         | (k < sl_other[j, sl_cols] + 1 + contact_layers), 5, 4)
+            xs.append((np.column_stack([xr, np.full(nxl, yrow[j]), np.full(nxl, k * C_Z)])
+                       + shift)[on])
+            ts.append(t[on])
     x = np.concatenate(xs)
     types = np.concatenate(ts).astype(int)
     zlo = -zpad if zpad > 0 else -1e-6
     zhi = float(x[:, 2].max()) + (zpad if zpad > 0 else 1e-6)
     box = ((0.0, Lx), (0.0, Ly), (zlo, zhi))
     # what was built
-    sub_top = np.array([ktop[j] * C_Z for j in jrows])
+    sub_top = ktop * C_Z
     info = {
         "lattice": {"l_a": L_A.tolist(), "l_b": L_B.tolist(), "l_c": L_C.tolist(),
                     "particles_per_cell": 1, "cell_volume_um3": cell_volume(),
@@ -251,6 +284,7 @@ def build(slider=(30, 30, 10), substrate=(80, 50, 10), n_am=0.0, n_wl=None,
         "N_am": n_am, "N_wl": (float(n_wl) if n_wl is not None else None),
         "amplitude_um": n_am * C_Z,
         "wavelength_um": (float(n_wl) * B_PAPER if n_wl else None),
+        "wave_axis": wave_axis,
         "contact_layers": contact_layers,
         "slider_origin_sites": [int(i0), int(j0)],
         "substrate_top_z_range_um": [float(sub_top.min()), float(sub_top.max())],
@@ -258,7 +292,10 @@ def build(slider=(30, 30, 10), substrate=(80, 50, 10), n_am=0.0, n_wl=None,
     if n_am > 0:
         lam = float(n_wl) * B_PAPER
         info["max_slope"] = 2 * math.pi * n_am * C_Z / lam
-        info["periodic_in_y"] = bool(abs(Ly / lam - round(Ly / lam)) < 1e-9)
+        info["mean_abs_slope"] = 4 * n_am * C_Z / lam        # mean |dz/ds| of the sinusoid
+        # a wave along x is refused unless periodic in x; it is constant along y
+        info["periodic_in_y"] = bool(wave_axis == "x"
+                                     or abs(Ly / lam - round(Ly / lam)) < 1e-9)
     return System(x, types, box, info)
 
 
@@ -319,11 +356,13 @@ def report(system, compare_paper=False):
         % (xlo, xhi, ylo, yhi, zlo, zhi),
         "gap: %.6g um; contact: %s" % (
             i["gap_um"], "smooth" if i["N_am"] == 0 else
-            "sinusoidal N_am = %g (A = %.6g um), N_wl = %g (lambda = %.6g um), on %s, "
-            "max slope %.3g%s" % (i["N_am"], i["amplitude_um"], i["N_wl"],
-                                  i["wavelength_um"], i["rough"], i["max_slope"],
-                                  "" if i["periodic_in_y"] else
-                                  "; WARNING: box y length is not a multiple of lambda")),
+            "sinusoidal along %s, N_am = %g (A = %.6g um), N_wl = %g (lambda = %.6g um), "
+            "on %s, max slope %.3g%s" % (i["wave_axis"], i["N_am"], i["amplitude_um"],
+                                         i["N_wl"], i["wavelength_um"], i["rough"],
+                                         i["max_slope"],
+                                         "" if i["periodic_in_y"] else
+                                         "; WARNING: box y length is not a multiple "
+                                         "of lambda")),
         "counts: substrate %d, slider %d, total %d" % (c["substrate"], c["slider"],
                                                        c["total"]),
     ]
@@ -368,6 +407,11 @@ def main(argv=None):
                     help="sinusoid amplitude in units of |l_c| (N_am; 0 = smooth, default)")
     ap.add_argument("--n-wl", type=float, default=None,
                     help="sinusoid wavelength in units of |l_b| = 0.7374 um (N_wl)")
+    ap.add_argument("--wave-axis", choices=("y", "x"), default="y",
+                    help="direction of the sinusoid: y (the paper's, across the rows, "
+                    "grooves along the sliding direction; default) or x (z = N_am |l_c| "
+                    "sin(2 pi x / (N_wl |l_a|)), crests across the sliding direction; "
+                    "NX of the substrate must be a multiple of N_wl)")
     ap.add_argument("--rough", choices=("both", "substrate", "slider"), default="both",
                     help="which surface carries the sinusoid: both facing surfaces "
                     "(conformal contact, default), only the substrate, or only the slider")
@@ -404,7 +448,8 @@ def main(argv=None):
                         raise BuildError("size %g: site counts must be whole numbers "
                                          "(use --um for lengths)" % v)
         system = build(sl, su, n_am=a.n_am, n_wl=a.n_wl, rough=a.rough, gap=a.gap,
-                       contact_layers=a.contact_layers, zpad=a.zpad)
+                       contact_layers=a.contact_layers, zpad=a.zpad,
+                       wave_axis=a.wave_axis)
         write_data(system, a.output, rho=a.rho, u=a.u, mass=a.mass)
     except BuildError as e:
         ap.exit(2, "asph-build: error: %s\n" % e)

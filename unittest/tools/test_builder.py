@@ -263,3 +263,81 @@ print("NATOMS", n, "MAXDIFF", float(np.abs(x - x0).max()))
     assert p.returncode == 0, p.out[-3000:]
     w = [l.split() for l in p.stdout.splitlines() if l.startswith("NATOMS")][0]
     assert int(w[1]) == info["counts"]["total"] and float(w[3]) == 0.0
+
+
+# ---- the wave along x (--wave-axis x): crests across the sliding direction ----------
+
+def _columns(pos):
+    """{(x, y) rounded: z values} of the sites in pos."""
+    cols = {}
+    for x, y, z in pos:
+        cols.setdefault((round(x, 6), round(y, 6)), []).append(z)
+    return cols
+
+
+@pytest.mark.parametrize("n_am,n_wl", [(2, 8), (3, 16)])
+def test_wave_along_x_follows_the_sinusoid_and_is_conformal(n_am, n_wl):
+    nxs, nys, nzs, nzl = 16, 8, 6, 3
+    s = B.build(slider=(8, 6, nzl), substrate=(nxs, nys, nzs), n_am=n_am, n_wl=n_wl,
+                wave_axis="x")
+    lam, amp = n_wl * 0.7374, n_am * C
+    assert s.info["wave_axis"] == "x" and s.info["wavelength_um"] == pytest.approx(lam)
+    assert s.info["mean_abs_slope"] == pytest.approx(4 * amp / lam)
+    sub, sl = s.x[s.types <= 3], s.x[s.types >= 4]
+    scol, lcol = _columns(sub), _columns(sl)
+    assert len(scol) == nxs * nys                      # every substrate column is there
+    xs = np.array([k[0] for k in scol])
+    top = np.array([max(v) for v in scol.values()])
+    # the cut rule: each column's top site is the highest layer below z_s(x)
+    zs = (nzs - 0.5) * C + amp * np.sin(2 * np.pi * xs / lam)
+    assert np.all(top < zs) and np.all(top >= zs - C - 1e-9)
+    # the counts follow: a column holds its layers 0 .. top
+    assert s.count(1, 2, 3) == int(np.sum(np.round(top / C) + 1))
+    # a function of x only: columns at the same x in different rows have the same top
+    for x in np.unique(xs):
+        assert np.ptp(top[xs == x]) == 0.0
+    # fitted along x: amplitude N_am |l_c| (to the quantisation), phase sin, from x = 0
+    (c0, cs, cc), res = _fit_sinusoid(xs, top, lam)
+    assert math.hypot(cs, cc) == pytest.approx(amp, abs=0.3 * C)
+    assert abs(cc) < 0.15 * C and np.sqrt(np.mean(res ** 2)) < 0.4 * C
+    # conformal: the slider's lowest site is |l_c| above the substrate's top in every
+    # slider column; its top is flat, and it is nzl layers thick where thinnest
+    assert len(lcol) == 8 * 6
+    for key, zl in lcol.items():
+        assert min(zl) - max(scol[key]) == pytest.approx(C, abs=1e-9)
+    assert np.ptp([max(v) for v in lcol.values()]) == 0.0
+    assert min(len(v) for v in lcol.values()) == nzl
+    assert s.count(4, 5) == sum(len(v) for v in lcol.values())
+    # every particle within r_cut of the other body is in its body's contact layer
+    (xlo, xhi), (ylo, yhi), _ = s.box
+    dx = min_image(sub[:, None, 0] - sl[None, :, 0], xhi - xlo)
+    dy = min_image(sub[:, None, 1] - sl[None, :, 1], yhi - ylo)
+    dz = sub[:, None, 2] - sl[None, :, 2]
+    near = np.sqrt(dx ** 2 + dy ** 2 + dz ** 2) <= B.R_CUT + 1e-9
+    t_sub, t_sl = s.types[s.types <= 3], s.types[s.types >= 4]
+    assert near.any()
+    assert np.all(t_sub[near.any(axis=1)] == 2) and np.all(t_sl[near.any(axis=0)] == 5)
+
+
+def test_wave_axis_x_periodicity_and_the_default_y(tmp_path):
+    # the box must hold whole wavelengths along x
+    with pytest.raises(B.BuildError, match="periodic"):
+        B.build((4, 4, 3), (16, 8, 6), n_am=1, n_wl=6, wave_axis="x")
+    with pytest.raises(B.BuildError, match="wave axis"):
+        B.build((4, 4, 3), (16, 8, 6), n_am=1, n_wl=8, wave_axis="z")
+    # smooth: the axis does not matter; y is the default
+    a = B.build((4, 4, 3), (8, 8, 4), wave_axis="x")
+    b = B.build((4, 4, 3), (8, 8, 4))
+    assert np.array_equal(a.x, b.x) and np.array_equal(a.types, b.types)
+    c = B.build((4, 4, 3), (8, 8, 6), n_am=2, n_wl=8, wave_axis="y")
+    d = B.build((4, 4, 3), (8, 8, 6), n_am=2, n_wl=8)
+    assert np.array_equal(c.x, d.x) and np.array_equal(c.types, d.types)
+    p = subprocess.run([PY, os.path.join(TOOLS, "asph-build"), "-o",
+                        str(tmp_path / "x.data"),
+                        "--substrate", "16", "8", "6", "--slider", "4", "4", "3",
+                        "--n-am", "1", "--n-wl", "6", "--wave-axis", "x"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2
+    err = p.stderr.strip().splitlines()
+    assert len(err) == 1 and "periodic" in err[0] and "N_wl = 6" in err[0]
+    assert not (tmp_path / "x.data").exists()
