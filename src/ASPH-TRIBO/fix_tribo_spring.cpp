@@ -5,6 +5,7 @@
 
 #include "fix_tribo_spring.h"
 
+#include "asph_args.h"
 #include "tribo_math.h"
 
 #include "atom.h"
@@ -37,15 +38,10 @@ FixTriboSpring::FixTriboSpring(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "fix tribo/spring needs the reference positions x0 of atom_style asph, "
                "not atom_style {}", atom->atom_style);
 
-  auto number = [&](const char *what, const char *text) {
-    double x;
-    if (!tmath::to_number(text, x))
-      error->all(FLERR, "fix tribo/spring: {} = '{}' is not a finite number", what, text);
-    return x;
-  };
-  kspring = number("K", arg[3]);
+  using asphtribo::args::finite_numeric;
+  kspring = finite_numeric(FLERR, lmp, "fix tribo/spring: K", arg[3]);
   if (!(kspring > 0.0)) error->all(FLERR, "fix tribo/spring: K = {} must be > 0", arg[3]);
-  vslide = number("V", arg[4]);
+  vslide = finite_numeric(FLERR, lmp, "fix tribo/spring: V", arg[4]);
 
   for (int iarg = 5; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
@@ -54,7 +50,7 @@ FixTriboSpring::FixTriboSpring(LAMMPS *lmp, int narg, char **arg) :
     if (iarg + 1 >= narg) error->all(FLERR, "fix tribo/spring: keyword {} needs a value", key);
     const std::string value = arg[iarg + 1];
     if (key == "load") {
-      load = number("load", arg[iarg + 1]);
+      load = finite_numeric(FLERR, lmp, "fix tribo/spring: load", arg[iarg + 1]);
     } else {
       const bool ok = value == "xyz" || value == "xy" || value == "xz" || value == "yz" ||
           value == "x" || value == "y" || value == "z";
@@ -207,7 +203,7 @@ double FixTriboSpring::compute_vector(int n)
 /* ----------------------------------------------------------------------
    restart: the sliding time (it continues from the step the fix is
    re-specified at after read_restart) and the anchors' work. The record is
-   {-1, t, work}; files of version 0.1.0 hold {t} alone (t >= 0).
+   {-1, t, work}; files written before the work was stored hold {t} alone (t >= 0).
 ------------------------------------------------------------------------- */
 
 void FixTriboSpring::write_restart(FILE *fp)
