@@ -15,6 +15,17 @@ Steady state
     (default 0.2) of the total sliding distance, or the first ``skip_distance`` um
     when that is given; statistics are over the rest (the steady window).
 
+Whole periods
+    Sliding over a lattice (period |l_a| = 0.7374 um of sliding) or a corrugation
+    makes F_fri and the stored energies oscillate; a mean or an energy difference
+    over a window that ends mid-period carries part of a swing. With ``period``
+    ('auto', 'lattice' or a length in um) the steady window is cut to the largest
+    whole number of periods that ends at its last row: ``detect_period`` finds the
+    fundamental period from the autocorrelation of the signal (mu for friction,
+    U_con for the energy balance, or ``period_from``), means are integrals over
+    the window (interpolated at its ends), and an energy term's change is the
+    difference of its means over the window's last and first periods.
+
 Stick and slip
     From the friction-force series F(t) in the steady window. Turning points are
     found with a reversal threshold h (a zigzag filter): a maximum is confirmed
@@ -238,6 +249,157 @@ def stats(x):
             "max": float(x.max()), "std": float(x.std())}
 
 
+
+LATTICE_PERIOD_UM = 0.7374     # |l_a|: one lattice spacing of sliding
+
+
+def _uniform(d, y):
+    """y(d) on a uniform grid of the median spacing of d: (grid, values)."""
+    d = np.asarray(d, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ok = np.isfinite(d) & np.isfinite(y)
+    d, y = d[ok], y[ok]
+    order = np.argsort(d, kind="stable")
+    d, y = d[order], y[order]
+    if len(d) < 8:
+        raise AnalysisError("too few samples (%d) to find a period" % len(d))
+    h = float(np.median(np.diff(d)))
+    if not h > 0:
+        raise AnalysisError("the sliding distance does not advance")
+    grid = d[0] + h * np.arange(int(np.floor((d[-1] - d[0]) / h + 1e-9)) + 1)
+    return grid, np.interp(grid, d, y)
+
+
+def _peak(r, L):
+    """Sub-sample position of the local maximum of r at index L (parabola)."""
+    if 0 < L < len(r) - 1:
+        den = r[L - 1] - 2 * r[L] + r[L + 1]
+        if den < 0:
+            return L + 0.5 * (r[L - 1] - r[L + 1]) / den
+    return float(L)
+
+
+def detect_period(d, y, min_periods=2, tol=0.02, min_corr=0.3):
+    """The fundamental period of y(d) (units of d) from its autocorrelation.
+
+    y is put on a uniform grid, its linear trend removed, and the unbiased
+    autocorrelation r(L) computed for lags up to 1/min_periods of the series.
+    Candidates are the local maxima of r after its first zero crossing; the period
+    is the shortest candidate within tol of the highest one (so a signal of the
+    lattice period a and a corrugation period 8a gives 8a unless the corrugation's
+    share of the variance is small, below about tol/(1 - cos(2 pi/8))), refined by
+    a parabola through the highest multiple of it that fits. A highest candidate
+    below min_corr means there is no clear period (AnalysisError)."""
+    grid, v = _uniform(d, y)
+    h = grid[1] - grid[0]
+    v = v - np.polyval(np.polyfit(grid, v, 1), grid)
+    n = len(v)
+    if not np.any(v != 0):
+        raise AnalysisError("the signal is constant (no period)")
+    f = np.fft.rfft(v, 2 * n)
+    r = np.fft.irfft(f * np.conj(f))[:n] / (n - np.arange(n))
+    r = r / r[0]
+    lmax = int(n // max(1, min_periods))
+    neg = np.flatnonzero(r[:lmax + 1] < 0)
+    if len(neg) == 0:
+        raise AnalysisError("no period found within 1/%d of the window (the "
+                            "autocorrelation does not fall below 0)" % min_periods)
+    cand = [L for L in range(int(neg[0]) + 1, min(lmax, n - 2) + 1)
+            if r[L] > r[L - 1] and r[L] >= r[L + 1]]
+    if not cand:
+        raise AnalysisError("no period found within 1/%d of the window" % min_periods)
+    best = max(r[L] for L in cand)
+    if best < min_corr:
+        raise AnalysisError("no clear period: the highest autocorrelation peak is %.2g"
+                            % best)
+    L0 = next(L for L in cand if r[L] >= best - tol)
+    T = _peak(r, L0)
+    # refine on the highest multiple of T that fits in the lags searched
+    m = int(lmax // T)
+    if m > 1:
+        c = int(round(m * T))
+        lo, hi = max(1, c - 3), min(n - 2, c + 3)
+        Lm = lo + int(np.argmax(r[lo:hi + 1]))
+        T = _peak(r, Lm) / m
+    return _refine_period(grid - grid[0], v, float(T * h))
+
+
+def _refine_period(x, v, T):
+    """The period near T that a Fourier series of period T (harmonics up to the
+    sampling's limit, at most 16) fits best to v(x), by golden-section search over
+    +-1/4 of a period's drift across the series: the autocorrelation's peak is
+    good to a fraction of a sample, energy differences need better."""
+    h = x[1] - x[0]
+    kmax = int(max(1, min(16, np.floor(T / (2.5 * h)))))
+
+    def rss(P):
+        w = 2 * np.pi * np.outer(x, np.arange(1, kmax + 1)) / P
+        M = np.column_stack([np.ones_like(x), np.cos(w), np.sin(w)])
+        c, *_ = np.linalg.lstsq(M, v, rcond=None)
+        return float(np.sum((v - M @ c) ** 2))
+    span = 0.25 * T * T / max(x[-1], T)
+    a, b = T - span, T + span
+    g = (math.sqrt(5) - 1) / 2
+    c1, c2 = b - g * (b - a), a + g * (b - a)
+    f1, f2 = rss(c1), rss(c2)
+    for _ in range(40):
+        if f1 < f2:
+            b, c2, f2 = c2, c1, f1
+            c1 = b - g * (b - a)
+            f1 = rss(c1)
+        else:
+            a, c1, f1 = c1, c2, f2
+            c2 = a + g * (b - a)
+            f2 = rss(c2)
+    return float(0.5 * (a + b))
+
+
+def whole_period_window(start, end, period):
+    """The last whole periods of [start, end]: (w0, w1, n) with w1 = end, n the
+    largest number of periods that fit, w0 = end - n period."""
+    if not period > 0:
+        raise AnalysisError("period %r: must be > 0" % (period,))
+    n = int(np.floor((end - start) / period + 1e-9))
+    if n < 1:
+        raise AnalysisError("the steady window (%.4g um) is shorter than one period "
+                            "(%.4g um)" % (end - start, period))
+    return end - n * period, end, n
+
+
+def window_mean(d, y, w0, w1):
+    """The mean of y(d) over [w0, w1]: trapezoidal integral (y interpolated at the
+    ends) over the length, so a whole number of periods averages an oscillation out."""
+    d = np.asarray(d, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ok = np.isfinite(d) & np.isfinite(y)
+    d, y = d[ok], y[ok]
+    inside = (d > w0) & (d < w1)
+    xs = np.concatenate([[w0], d[inside], [w1]])
+    ys = np.concatenate([[np.interp(w0, d, y)], y[inside], [np.interp(w1, d, y)]])
+    return float(np.sum(0.5 * (ys[1:] + ys[:-1]) * np.diff(xs)) / (w1 - w0))
+
+
+def period_window(d, y, start, period, min_periods=2):
+    """The whole-period window of the steady part d >= start of y(d). period: a
+    length (um of sliding), 'lattice' (|l_a| = 0.7374 um) or 'auto' (detect_period
+    on the steady part of y). Returns {period, source, n_periods, window}."""
+    d = np.asarray(d, dtype=float)
+    steady = d >= start - 1e-12 * max(1.0, abs(start))
+    end = float(np.nanmax(d[steady]))
+    if isinstance(period, str) and period == "auto":
+        T, src = detect_period(d[steady], np.asarray(y)[steady], min_periods), "auto"
+    elif isinstance(period, str) and period == "lattice":
+        T, src = LATTICE_PERIOD_UM, "lattice"
+    else:
+        try:
+            T, src = float(period), "given"
+        except (TypeError, ValueError):
+            raise AnalysisError("period %r: give auto, lattice or a length in um"
+                                % (period,))
+    w0, w1, n = whole_period_window(float(start), end, T)
+    return {"period": T, "source": src, "n_periods": n, "window": [w0, w1]}
+
+
 def turning_points(f, h):
     """Alternating extrema of f confirmed by a reversal of at least h (zigzag).
     Returns a list of (index, +1 for a maximum / -1 for a minimum)."""
@@ -348,12 +510,24 @@ def friction_series(series, time=None, step=None, dt=None, ffri=None, fnor=None,
 
 def friction_analysis(series, time=None, step=None, dt=None, ffri=None, fnor=None,
                       mu=None, distance=None, V=50.0, t0=None, skip_distance=None,
-                      skip_fraction=0.2, reversal=None, reversal_frac=0.2):
+                      skip_fraction=0.2, reversal=None, reversal_frac=0.2,
+                      period=None, period_from=None, min_periods=2):
     """Steady-state statistics and stick/slip of one run. `series`: {column: array}
-    (load_series); column arguments name columns (None: DEFAULT_COLUMNS)."""
+    (load_series); column arguments name columns (None: DEFAULT_COLUMNS).
+    period (None: off): 'auto', 'lattice' or a length in um: the statistics over
+    the last whole periods of the steady window, the means as integrals over them
+    (period_window; 'auto' detects the period from mu, or from column period_from)."""
     a = friction_series(series, time, step, dt, ffri, fnor, mu, distance, V, t0)
     d, F, N, m = a["d"], a["ffri"], a["fnor"], a["mu"]
     mask, start = steady_mask(d, skip_distance, skip_fraction)
+    pw = None
+    if period is not None:
+        c_p = find_column(series, period_from, None) if period_from else None
+        pw = period_window(d, series[c_p] if c_p else m, start, period, min_periods)
+        pw["column"] = c_p or a["columns"]["mu"]
+        w0, w1 = pw["window"]
+        tol = 1e-9 * max(1.0, abs(w1))
+        mask = (d >= w0 - tol) & (d <= w1 + tol)
     out = {"columns": a["columns"], "V": V, "n_samples": int(len(d)),
            "sliding_distance": float(np.nanmax(d) - np.nanmin(d)) if len(d) else 0.0,
            "steady_from_distance": float(start), "n_steady": int(mask.sum()),
@@ -363,6 +537,11 @@ def friction_analysis(series, time=None, step=None, dt=None, ffri=None, fnor=Non
         out["stick_slip"] = stick_slip(a["t"][mask], F[mask], reversal, reversal_frac)
     if N is not None:
         out["fnor"] = stats(N[mask])
+    if pw is not None:
+        out["period"] = pw
+        for k, y in (("mu", m), ("ffri", F), ("fnor", N)):
+            if y is not None:
+                out[k]["mean"] = window_mean(d, y, w0, w1)
     return out
 
 
@@ -371,9 +550,16 @@ ENERGY_TERMS = ["W_in", "E_damp", "Q_out", "KE", "U", "U_spr", "U_con", "U_load"
 
 
 def energy_analysis(series, prefix="c_en", parts=(), time=None, distance=None, V=50.0,
-                    t0=None, skip_distance=None, skip_fraction=0.2):
+                    t0=None, skip_distance=None, skip_fraction=0.2, period=None,
+                    period_from=None, min_periods=2):
     """The energy balance of compute tribo/energy (columns prefix[1..10]) over the
-    steady window: the change of every term, the residual and where W_in went."""
+    steady window: the change of every term, the residual and where W_in went.
+    period (None: off): 'auto', 'lattice' or a length in um: over the last whole
+    periods of the steady window instead ('auto' detects the period from U_con,
+    prefix[7], or from column period_from): each term's change is then the
+    difference of its means over the window's last and first periods, a change over
+    (n - 1) periods with the swing averaged out at both ends rather than sampled,
+    so at least two whole periods are needed."""
     lower = {c.lower(): c for c in series}
     cols = []
     for k in range(1, len(ENERGY_TERMS) + 1):
@@ -395,9 +581,27 @@ def energy_analysis(series, prefix="c_en", parts=(), time=None, distance=None, V
     if len(idx) < 2:
         raise AnalysisError("the steady window has fewer than 2 rows")
     i0, i1 = idx[0], idx[-1]
-    delta = {name: float(series[c][i1] - series[c][i0]) for name, c in zip(ENERGY_TERMS, cols)}
+
+    def change(c):
+        return float(series[c][i1] - series[c][i0])
+    window = [float(d[i0]), float(d[i1])]
+    pw = None
+    if period is not None:
+        c_p = find_column(series, period_from, None) if period_from else cols[6]
+        pw = period_window(d, series[c_p], start, period, min_periods)
+        pw["column"] = c_p
+        window = pw["window"]
+        T = pw["period"]
+        if pw["n_periods"] < 2:
+            raise AnalysisError("the energy balance over whole periods needs two of "
+                                "them; the steady window holds one (%.4g um)" % T)
+
+        def change(c):
+            return (window_mean(d, series[c], window[1] - T, window[1])
+                    - window_mean(d, series[c], window[0], window[0] + T))
+    delta = {name: change(c) for name, c in zip(ENERGY_TERMS, cols)}
     flows = max(abs(delta["W_in"]), abs(delta["E_damp"]), abs(delta["Q_out"]))
-    out = {"window": [float(d[i0]), float(d[i1])], "delta": delta,
+    out = {"window": window, "delta": delta,
            "residual": delta["E_bal"],
            "relative_residual": delta["E_bal"] / flows if flows > 0 else math.nan,
            "largest_flow": flows, "parts": {}}
@@ -406,7 +610,7 @@ def energy_analysis(series, prefix="c_en", parts=(), time=None, distance=None, V
         c = lower.get(p.lower())
         if c is None:
             raise AnalysisError("no column %r (columns: %s)" % (p, ", ".join(series)))
-        out["parts"][c] = float(series[c][i1] - series[c][i0])
+        out["parts"][c] = change(c)
     share = {}
     if w != 0:
         for k in ("E_damp", "Q_out", "KE", "U", "U_spr", "U_con", "U_load", "Q_visc"):
@@ -414,6 +618,8 @@ def energy_analysis(series, prefix="c_en", parts=(), time=None, distance=None, V
         for k, v in out["parts"].items():
             share[k] = v / w
     out["share_of_W_in"] = share
+    if pw is not None:
+        out["period"] = pw
     return out
 
 
@@ -466,6 +672,24 @@ def _fmt(v):
     return "nan" if v is None or (isinstance(v, float) and math.isnan(v)) else "%.6g" % v
 
 
+def _period_line(p):
+    how = {"auto": "found from %s" % p["column"], "lattice": "the lattice spacing",
+           "given": "given"}[p["source"]]
+    return ("whole periods: %d x %s um (%s), window %s to %s um" % (
+        p["n_periods"], _fmt(p["period"]), how, _fmt(p["window"][0]),
+        _fmt(p["window"][1])))
+
+
+def _period_args(p, signal):
+    p.add_argument("--period", metavar="auto|lattice|UM",
+                   help="cut the steady window to its last whole periods of the "
+                   "oscillation: auto (found from the autocorrelation of %s, or of "
+                   "--period-from), lattice (|l_a| = 0.7374 um of sliding), or a length "
+                   "in um (e.g. a corrugation's wavelength); default: off" % signal)
+    p.add_argument("--period-from", metavar="COL",
+                   help="column whose oscillation --period auto detects")
+
+
 def _friction_args(p):
     p.add_argument("--time", help="time column (default: Time)")
     p.add_argument("--step", help="step column, with --dt when there is no time column")
@@ -492,13 +716,15 @@ def _friction_args(p):
                     help="h as a fraction of P95-P5 of F_fri in the window (default 0.2)")
     p.add_argument("--run", default="last",
                    help="log tables: last (default), all, or a table index")
+    _period_args(p, "mu")
 
 
 def _friction_kw(a):
     return dict(time=a.time, step=a.step, dt=a.dt, ffri=a.ffri, fnor=a.fnor, mu=a.mu,
                 distance=a.distance, V=a.V, t0=a.t0, skip_distance=a.skip_distance,
                 skip_fraction=a.skip_fraction, reversal=a.reversal,
-                reversal_frac=a.reversal_frac)
+                reversal_frac=a.reversal_frac, period=a.period,
+                period_from=a.period_from)
 
 
 def main(argv=None):
@@ -537,6 +763,7 @@ def main(argv=None):
     ge.add_argument("--skip-distance", type=float)
     ge.add_argument("--skip-fraction", type=float, default=0.2)
     e.add_argument("--run", default="last")
+    _period_args(e, "U_con (PREFIX[7])")
     e.add_argument("--json", action="store_true", help="print the results as JSON")
     q = sub.add_parser("fit", help="linear fit y = slope x + intercept over a sweep CSV")
     q.add_argument("file", help="sweep CSV (asph-sweep) or any CSV")
@@ -561,6 +788,8 @@ def main(argv=None):
             print("%s: %d samples, sliding distance %s um; steady window from %s um "
                   "(%d samples)" % (a.file, r["n_samples"], _fmt(r["sliding_distance"]),
                                     _fmt(r["steady_from_distance"]), r["n_steady"]))
+            if "period" in r:
+                print(_period_line(r["period"]))
             print("mu (%s): mean %s  min %s  max %s  std %s" % (
                 r["columns"]["mu"], _fmt(m["mean"]), _fmt(m["min"]), _fmt(m["max"]),
                 _fmt(m["std"])))
@@ -578,13 +807,16 @@ def main(argv=None):
                           _fmt(s["period"]), _fmt(s["amplitude"])))
         elif a.cmd == "energy":
             r = energy_analysis(load_series(a.file, a.run), a.prefix, a.part, a.time,
-                                a.distance, a.V, a.t0, a.skip_distance, a.skip_fraction)
+                                a.distance, a.V, a.t0, a.skip_distance, a.skip_fraction,
+                                a.period, a.period_from)
             if a.json:
                 print(json.dumps(r, indent=1))
                 return 0
             d = r["delta"]
             print("%s: energy balance over %s to %s um of sliding" % (
                 a.file, _fmt(r["window"][0]), _fmt(r["window"][1])))
+            if "period" in r:
+                print(_period_line(r["period"]))
             print("in:      W_in %s (anchors' work)" % _fmt(d["W_in"]))
             print("out:     E_damp %s (damping)  Q_out %s (to held atoms)" % (
                 _fmt(d["E_damp"]), _fmt(d["Q_out"])))

@@ -242,3 +242,124 @@ run 600
     assert ss["slip_time"] == pytest.approx(0.010, rel=1e-9)
     assert r["sliding_distance"] == pytest.approx(50 * 0.6)
     assert r["mu"]["min"] == 0.1 and r["mu"]["max"] == 0.2
+
+
+# ---- whole periods: mean and energy changes over whole oscillation periods ----------
+
+A_LAT = 0.7374                # lattice spacing, um: the period of sliding over it
+H = 0.0309                    # um of sliding between thermo rows (2 steps at 50 m/s)
+
+
+def test_detect_period_lattice_and_corrugation():
+    rng = np.random.default_rng(7)
+    d = np.arange(0.0, 18.0, H)
+    lat = np.sin(2 * np.pi * d / A_LAT)
+    got = A.detect_period(d, lat + 0.05 * rng.standard_normal(len(d)) + 0.01 * d)
+    assert got == pytest.approx(A_LAT, rel=2e-3)
+    # lattice and a corrugation of 8 lattice spacings: the fundamental is 8 a
+    both = lat + 0.5 * np.sin(2 * np.pi * d / (8 * A_LAT) + 0.3)
+    assert A.detect_period(d, both) == pytest.approx(8 * A_LAT, rel=3e-3)
+    # irregular sampling (a variable time step) is resampled
+    dj = np.sort(d + rng.uniform(-0.3, 0.3, len(d)) * H)
+    assert A.detect_period(dj, np.sin(2 * np.pi * dj / 2.5)) == pytest.approx(2.5, rel=3e-3)
+    # no period: noise, a straight line, or a period longer than half the window
+    with pytest.raises(A.AnalysisError):
+        A.detect_period(d, rng.standard_normal(len(d)))
+    with pytest.raises(A.AnalysisError):
+        A.detect_period(d, 3.0 * d)
+    with pytest.raises(A.AnalysisError):
+        A.detect_period(d, np.sin(2 * np.pi * d / 12.0))
+
+
+def _friction_series(T=8 * A_LAT, length=22.5, V=50.0):
+    d = np.arange(0.0, length + 1e-9, H)
+    mu = 0.1 + 0.05 * np.sin(2 * np.pi * d / T + 3.0) + 0.02 * np.sin(2 * np.pi * d / A_LAT)
+    fnor = 3000.0 + 0.0 * d
+    return {"Step": np.arange(len(d)) * 2.0, "Time": d / V, "c_fric[1]": mu * fnor,
+            "c_fric[2]": fnor, "c_fric[3]": mu}
+
+
+def test_friction_mean_over_whole_periods():
+    T = 8 * A_LAT
+    s = _friction_series(T)
+    plain = A.friction_analysis(s)                      # last 80 %: 3.05 periods
+    assert abs(plain["mu"]["mean"] - 0.1) > 1e-3        # the cut-off swing
+    r = A.friction_analysis(s, period="auto")
+    p = r["period"]
+    assert p["period"] == pytest.approx(T, rel=3e-3) and p["n_periods"] == 3
+    assert p["window"][1] == pytest.approx(s["Time"][-1] * 50.0)
+    assert p["window"][1] - p["window"][0] == pytest.approx(3 * p["period"])
+    assert r["mu"]["mean"] == pytest.approx(0.1, abs=1e-4)
+    assert r["ffri"]["mean"] == pytest.approx(300.0, abs=0.3)
+    assert r["mu"]["max"] == pytest.approx(0.17, abs=2e-3)
+    g = A.friction_analysis(s, period=T)                # given: the same window
+    assert g["period"]["source"] == "given" and g["mu"]["mean"] == pytest.approx(0.1, abs=1e-5)
+    lat = A.friction_analysis(s, period="lattice")      # whole lattice periods only
+    assert lat["period"]["period"] == A_LAT and lat["period"]["n_periods"] == 24
+    with pytest.raises(A.AnalysisError, match="shorter than one period"):
+        A.friction_analysis(s, period=30.0)
+    with pytest.raises(A.AnalysisError):
+        A.friction_analysis(s, period="sometimes")
+
+
+def _energy_series(length=20.0, swing=25.0, w_in=0.46, V=50.0):
+    """A closing balance whose contact energy swings with the lattice period while
+    the anchors put in w_in over the run: the damping removes W_in (0.7 by the
+    slider's, 0.3 by the substrate's) and the slider's damping takes up the swing."""
+    d = np.arange(0.0, length + 1e-9, H)
+    W = w_in * d / length
+    ucon = 1000.0 + swing * np.sin(2 * np.pi * d / A_LAT)
+    dsb = 0.3 * W
+    dsl = 0.7 * W - (ucon - ucon[0])
+    zero = 0.0 * d
+    en = [W, dsl + dsb, zero, zero, zero, zero, ucon, zero, zero]
+    ebal = en[3] + en[4] + en[5] + en[6] + en[7] + en[1] + en[2] - en[0]
+    s = {"Time": d / V, "f_dsl": dsl, "f_dsb": dsb}
+    for k, v in enumerate(en + [ebal]):
+        s["c_en[%d]" % (k + 1)] = v
+    return s
+
+
+def test_energy_shares_over_whole_periods():
+    s = _energy_series()
+    plain = A.energy_analysis(s, parts=("f_dsl", "f_dsb"))
+    assert abs(plain["share_of_W_in"]["E_damp"] - 1.0) > 5      # meaningless mid-period
+    r = A.energy_analysis(s, parts=("f_dsl", "f_dsb"), period="auto")
+    assert r["period"]["column"] == "c_en[7]"
+    assert r["period"]["period"] == pytest.approx(A_LAT, rel=2e-3)
+    sh = r["share_of_W_in"]
+    assert sh["E_damp"] == pytest.approx(1.0, abs=0.01)
+    assert sh["f_dsl"] == pytest.approx(0.7, abs=0.01)
+    assert sh["f_dsb"] == pytest.approx(0.3, abs=1e-6)
+    assert abs(sh["U_con"]) < 0.01
+    # the change between the means over the first and the last period: n - 1 periods
+    n, T = r["period"]["n_periods"], r["period"]["period"]
+    assert r["window"][1] - r["window"][0] == pytest.approx(n * T)
+    assert r["delta"]["W_in"] == pytest.approx(0.46 * (n - 1) * T / 20.0, rel=1e-6)
+    assert abs(r["residual"]) < 1e-9
+    with pytest.raises(A.AnalysisError, match="needs two"):
+        A.energy_analysis(s, period=10.0)
+
+
+def test_period_cli(tmp_path):
+    s = _energy_series()
+    f = _friction_series(length=20.0)
+    n = len(s["Time"])
+    cols = ["Step", "Time", "c_fric[1]", "c_fric[2]", "c_fric[3]"] + \
+        ["c_en[%d]" % k for k in range(1, 11)] + ["f_dsl", "f_dsb"]
+    data = [f["Step"][:n], s["Time"], f["c_fric[1]"][:n], f["c_fric[2]"][:n],
+            f["c_fric[3]"][:n]] + [s[c] for c in cols[5:]]
+    rows = "\n".join(" ".join("%.12g" % v for v in row) for row in np.column_stack(data))
+    p = tmp_path / "log.per"
+    p.write_text("LAMMPS (29 Sep 2021)\n" + " ".join(cols) + "\n" + rows + "\nLoop time of 1\n")
+    out = subprocess.run([PY, os.path.join(TOOLS, "asph-analyze"), "energy", str(p),
+                          "--part", "f_dsl", "--part", "f_dsb", "--period", "auto"],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "whole periods: 21 x 0.737" in out.stdout and "found from c_en[7]" in out.stdout
+    out = subprocess.run([PY, os.path.join(TOOLS, "asph-analyze"), "friction", str(p),
+                          "--period", str(8 * A_LAT), "--json"],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    r = json.loads(out.stdout)
+    assert r["period"]["n_periods"] == 2 and r["mu"]["mean"] == pytest.approx(0.1, abs=1e-4)
