@@ -730,6 +730,8 @@ def _friction_kw(a):
 def main(argv=None):
     import argparse
 
+    from . import add_version
+
     ap = argparse.ArgumentParser(
         prog="asph-analyze",
         description="Analyse friction runs: steady-state mu statistics and stick/slip "
@@ -742,6 +744,7 @@ def main(argv=None):
         "  asph-analyze fit amp.csv --x N_am --from-logs --mu v_mu\n"
         "  asph-analyze energy log.lammps --part f_dsl --part f_dsb\nSee doc/tools.md.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_version(ap)
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("friction", help="mu mean/min/max in the steady window, stick/slip")
     p.add_argument("file", help="LAMMPS log or CSV")
@@ -757,12 +760,16 @@ def main(argv=None):
                    "(e.g. f_dsl, f_dsb); repeatable")
     e.add_argument("--time", help="time column (default: Time)")
     e.add_argument("--distance", help="sliding-distance column (instead of V * time)")
-    e.add_argument("-V", "--velocity", type=float, default=50.0, dest="V")
+    e.add_argument("-V", "--velocity", type=float, default=50.0, dest="V",
+                   help="sliding speed, m/s = um/us (default 50)")
     e.add_argument("--t0", type=float, help="time sliding starts, us (default: first row)")
     ge = e.add_mutually_exclusive_group()
-    ge.add_argument("--skip-distance", type=float)
-    ge.add_argument("--skip-fraction", type=float, default=0.2)
-    e.add_argument("--run", default="last")
+    ge.add_argument("--skip-distance", type=float,
+                    help="transient: the first this many um of sliding")
+    ge.add_argument("--skip-fraction", type=float, default=0.2,
+                    help="transient: this fraction of the sliding distance (default 0.2)")
+    e.add_argument("--run", default="last",
+                   help="log tables: last (default), all, or a table index")
     _period_args(e, "U_con (PREFIX[7])")
     e.add_argument("--json", action="store_true", help="print the results as JSON")
     q = sub.add_parser("fit", help="linear fit y = slope x + intercept over a sweep CSV")

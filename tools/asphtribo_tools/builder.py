@@ -378,6 +378,8 @@ def report(system, compare_paper=False):
 def main(argv=None):
     import argparse
 
+    from . import add_version
+
     ap = argparse.ArgumentParser(
         prog="asph-build",
         description="Build a slider/substrate system of coarse-grained alpha-SiO2 "
@@ -390,6 +392,7 @@ def main(argv=None):
         "  asph-build -o rough.data --slider 30 30 10 --substrate 60 40 12 "
         "--n-am 3 --n-wl 40\nSee doc/tools.md.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_version(ap)
     ap.add_argument("-o", "--output", required=True, help="data file to write")
     ap.add_argument("--slider", nargs=3, type=float, metavar=("NX", "NY", "NZ"),
                     help="slider size: sites per row, rows, layers (default 30 30 10), "
@@ -450,8 +453,11 @@ def main(argv=None):
         system = build(sl, su, n_am=a.n_am, n_wl=a.n_wl, rough=a.rough, gap=a.gap,
                        contact_layers=a.contact_layers, zpad=a.zpad,
                        wave_axis=a.wave_axis)
+        for path in (a.output, a.groups, a.info):
+            if path:    # an output in a missing folder: the folder is made, as in every tool
+                os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
         write_data(system, a.output, rho=a.rho, u=a.u, mass=a.mass)
-    except BuildError as e:
+    except (BuildError, OSError) as e:
         ap.exit(2, "asph-build: error: %s\n" % e)
     groups = a.groups or (os.path.splitext(a.output)[0] + ".groups")
     write_groups(groups, os.path.basename(a.output))

@@ -167,12 +167,18 @@ def _is_diag(c):
 
 
 def _size(s):
-    w, h = s.lower().split("x")
-    return float(w), float(h)
+    import argparse
+    try:
+        w, h = s.lower().split("x")
+        return float(w), float(h)
+    except ValueError:
+        raise argparse.ArgumentTypeError("%r: give WxH in inches, e.g. 8x6" % s) from None
 
 
 def main(argv=None):
     import argparse
+
+    from . import add_version
 
     ap = argparse.ArgumentParser(
         prog="asph-plot",
@@ -186,13 +192,14 @@ def main(argv=None):
         "  asph-plot amplitude amp.csv --x N_am -o fig5d.png\n"
         "  asph-plot gtensor log.lammps -o fig4b.png\nSee doc/tools.md.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_version(ap)
     sub = ap.add_subparsers(dest="cmd", required=True)
 
     def common(p):
         p.add_argument("-o", "--output", required=True, help="PNG file")
         p.add_argument("--size", type=_size, default=(8, 6), help="inches WxH (default 8x6)")
         p.add_argument("--dpi", type=float, default=100, help="dots per inch (default 100)")
-        p.add_argument("--title")
+        p.add_argument("--title", help="figure title (default: none)")
 
     p = sub.add_parser("friction", help="F_fri, F_nor, mu vs sliding distance")
     p.add_argument("files", nargs="+", help="LAMMPS logs or CSV files")
@@ -207,10 +214,12 @@ def main(argv=None):
         q.add_argument("--x", default=x, help="x column (default %s)" % x)
         q.add_argument("--y", default="mu_mean", help="y column (default mu_mean)")
         q.add_argument("--xscale", type=float, default=1.0, help="multiply x by this")
-        q.add_argument("--xlabel")
-        q.add_argument("--ylabel", default="mean friction coefficient")
-        q.add_argument("--status", default="ok")
-        q.add_argument("--no-fit", action="store_true")
+        q.add_argument("--xlabel", help="x-axis label (default: the swept quantity)")
+        q.add_argument("--ylabel", default="mean friction coefficient",
+                       help="y-axis label (default: mean friction coefficient)")
+        q.add_argument("--status", default="ok",
+                       help="plot rows with this status (default ok; '' for all)")
+        q.add_argument("--no-fit", action="store_true", help="draw the points only, no fit")
         q.add_argument("--from-logs", action="store_true",
                        help="y = steady mean mu from each row's log")
         analysis._friction_args(q)
@@ -218,10 +227,11 @@ def main(argv=None):
     g = sub.add_parser("gtensor", help="mean G_ij vs time")
     g.add_argument("file", help="LAMMPS log or CSV")
     g.add_argument("--columns", nargs="+", help="G columns (default: names like v_G11)")
-    g.add_argument("--label", nargs="+")
+    g.add_argument("--label", nargs="+", help="one legend label per column")
     g.add_argument("--time", help="time column (default Time)")
     g.add_argument("--relative", action="store_true", help="plot G_ij(t) - G_ij(0)")
-    g.add_argument("--run", default="last")
+    g.add_argument("--run", default="last",
+                   help="log tables: last (default), all, or a table index")
     common(g)
     a = ap.parse_args(argv)
     try:

@@ -490,6 +490,8 @@ def _values(a):
 def main(argv=None):
     import argparse
 
+    from . import add_version
+
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) == 2 and argv[0] == "--worker":
         return worker_main(argv[1])
@@ -504,14 +506,17 @@ def main(argv=None):
         epilog="Results (-r NAME): the LAMMPS variable NAME (equal-style) at the end of the "
         "script; else a log line 'RESULT NAME value'; else column NAME of the last thermo "
         "row (v_x, c_id[i], Step, ...).\nCSV columns: point, VAR, status (ok|failed|"
-        "timeout), results..., elapsed_s, log, error.\n\nExamples:\n"
-        "  asph-sweep in.load -v load 5000 10000 20000 40000 80000 -r mu_mean -o load.csv\n"
-        "  asph-sweep in.rough -v N_am --range 1 9 2 -s N_wl 40 -r mu_mean -o amp.csv "
+        "timeout), results..., elapsed_s, log, error.\n\n"
+        "Examples (in examples/load and examples/sinusoidal):\n"
+        "  asph-sweep in.load -v load 5000 20000 80000 -r 'c_fric[3]' -o load.csv "
+        "--cwd ../smooth --launcher 'mpirun -np 2'\n"
+        "  asph-sweep in.sinusoidal -v N_am --range 1 3 1 -r 'c_fric[3]' -o amp.csv "
         "--launcher 'mpirun -np 2'\n"
-        "  mpirun -np 4 /usr/bin/python3 tools/asph-sweep in.load -v load 5000 80000 "
-        "-r mu_mean -o load.csv\n\nExit status: 0 every point ok, 1 some point failed or "
+        "  mpirun -np 2 asph-sweep in.load -v load 5000 80000 -r 'c_fric[3]' -o load.csv "
+        "--cwd ../smooth\n\nExit status: 0 every point ok, 1 some point failed or "
         "timed out, 2 bad arguments.\nSee doc/tools.md.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_version(ap)
     ap.add_argument("input", help="LAMMPS input script")
     ap.add_argument("-v", "--var", nargs="+", required=True, metavar=("NAME", "VALUE"),
                     help="the variable and its values: -v NAME V1 V2 ...")

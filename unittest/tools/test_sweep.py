@@ -1,6 +1,12 @@
 """asph-sweep: values and results recorded per point, a failing point recorded and
 the sweep going on, kill and resume (every point exactly once, finished points not run
-again), a row cut short by a kill, MPI (in-process under mpirun, and a launcher)."""
+again), a row cut short by a kill, MPI (in-process under mpirun, and a launcher).
+
+The kill tests wait on events, never on the clock: each point of the script passes two
+gates (`shell GATE x a` before its last output line, `shell GATE x b` after it), where
+the gate script notes that it was reached and then waits until the test creates the
+file that opens it. The test kills the sweep while a point waits at a known gate, and
+waits for the point's process to be gone instead of sleeping."""
 
 import csv
 import os
@@ -38,8 +44,17 @@ thermo_style custom step time v_y
 thermo 5
 run ${nsteps}
 print "RESULT r $(v_x*v_x:%.6f)"
-shell sleep ${sleep}
+shell ${gate} ${x} a
 print "${x}" append ${runs}
+shell ${gate} ${x} b
+"""
+
+# A gate: notes "VALUE GATE" in reached.txt, then waits until the file open.VALUE.GATE
+# exists (both in the gate script's folder).
+GATE = """#!/bin/sh
+cd "$(dirname "$0")"
+echo "$1 $2" >> reached.txt
+while [ ! -e "open.$1.$2" ]; do sleep 0.01; done
 """
 
 
@@ -56,12 +71,77 @@ def mpi(np_):
     return [MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", str(np_)]
 
 
-def make_input(tmp, sleep=0.0, nsteps=10):
+def make_input(tmp, gated=False, nsteps=10):
+    """The input, its variables for -s and the file each point appends its value to;
+    gated: points wait at the gates (class Gates), else they pass (gate = true)."""
     inp = os.path.join(tmp, "in.sweep")
     with open(inp, "w") as f:
         f.write(SCRIPT)
     runs = os.path.join(tmp, "runs.txt")
-    return inp, {"w": "4", "nsteps": str(nsteps), "sleep": str(sleep), "runs": runs}, runs
+    gate = "true"
+    if gated:
+        gate = os.path.join(tmp, "gates", "gate.sh")
+        os.makedirs(os.path.dirname(gate))
+        with open(gate, "w") as f:
+            f.write(GATE)
+        os.chmod(gate, 0o755)
+    return inp, {"w": "4", "nsteps": str(nsteps), "gate": gate, "runs": runs}, runs
+
+
+def wait_for(cond, what, timeout=120):
+    """Poll until cond() is true (the timeout only ends a hung test)."""
+    t0 = time.monotonic()
+    while not cond():
+        if time.monotonic() - t0 > timeout:
+            raise AssertionError("waited %d s for %s" % (timeout, what))
+        time.sleep(0.01)
+
+
+class Gates:
+    """The gates of a sweep's points (GATE): which were reached, opening them, and the
+    processes involved."""
+
+    def __init__(self, tmp, gate):
+        self.tmp, self.gate = tmp, gate
+        self.dir = os.path.dirname(gate)
+        self.seen = 0
+
+    def reached(self):
+        p = os.path.join(self.dir, "reached.txt")
+        return open(p).read().split("\n")[:-1] if os.path.exists(p) else []
+
+    def wait(self, value, gate):
+        """Wait until the next gate reached is (value, gate)."""
+        wait_for(lambda: len(self.reached()) > self.seen, "point %s at gate %s" % (value, gate))
+        got = self.reached()[self.seen]
+        self.seen += 1
+        assert got == "%s %s" % (value, gate), (got, self.reached())
+
+    def open(self, value, gate):
+        open(os.path.join(self.dir, "open.%s.%s" % (value, gate)), "w").close()
+
+    def _procs(self, match):
+        out = []
+        for pid in os.listdir("/proc"):
+            try:
+                with open("/proc/%s/cmdline" % pid, "rb") as f:
+                    cmd = f.read().split(b"\0")
+                if match(pid, [c.decode(errors="replace") for c in cmd]):
+                    out.append(int(pid))
+            except (OSError, ValueError):
+                pass
+        return out
+
+    def workers(self):
+        """The live point processes of this test's sweeps (cwd = tmp)."""
+        def match(pid, cmd):
+            return "asphtribo_tools.sweep" in cmd and "--worker" in cmd and \
+                os.readlink("/proc/%s/cwd" % pid) == self.tmp
+        return self._procs(match)
+
+    def waiting(self):
+        """Gate scripts still waiting (their point's process may be gone)."""
+        return self._procs(lambda pid, cmd: self.gate in cmd)
 
 
 def sargs(d, drop=()):
@@ -133,30 +213,73 @@ def test_values_results_and_a_failing_point(tmp_path):
     assert not [f for f in os.listdir(os.path.join(tmp, "f.logs")) if f.endswith(".running")]
 
 
-def test_kill_and_resume_runs_each_point_once(tmp_path):
-    tmp = str(tmp_path)
-    inp, common, runs = make_input(tmp, sleep=0.8)
-    out = os.path.join(tmp, "k.csv")
-    args = sweep_cmd(inp, "-v", "x", "1", "2", "3", "4", "-o", out, "-r", "y", *sargs(common))
-    p = subprocess.Popen(args, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         env=clean_env(), start_new_session=True)
-    try:
-        t0 = time.time()
-        while time.time() - t0 < 60:
-            if os.path.exists(out) and len(rows(out)) >= 1:
-                break
-            time.sleep(0.02)
-        # kill the sweep (its pid only, SIGKILL) right after point 1: the point
-        # running in its child process must die with it
-        os.kill(p.pid, signal.SIGKILL)
-    finally:
-        p.wait()
-    time.sleep(1.5)           # an orphaned point would have finished and written by now
-    r = rows(out)
-    assert [x["x"] for x in r] == ["1"] and r[0]["status"] == "ok"
+class GatedSweep:
+    """Runs of one sweep command whose points wait at their gates; ends every process
+    it started (and opens every gate, so that no gate script is left waiting)."""
+
+    def __init__(self, tmp, values, common, args):
+        self.g = Gates(os.path.realpath(tmp), common["gate"])
+        self.values, self.args, self.tmp = values, args, tmp
+        self.p = None
+
+    def start(self):
+        self.p = subprocess.Popen(self.args, cwd=self.tmp, stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.DEVNULL, env=clean_env(),
+                                  start_new_session=True)
+
+    def kill(self):
+        """SIGKILL to the sweep's pid only; then wait until its point's process, whose
+        gate is still closed, is gone too: a point outliving the sweep ends the test
+        by the timeout."""
+        assert len(self.g.workers()) == 1
+        os.kill(self.p.pid, signal.SIGKILL)
+        self.p.wait()
+        wait_for(lambda: not self.g.workers(), "the point's process to end with the sweep")
+
+    def close(self):
+        if self.p and self.p.poll() is None:
+            self.p.kill()
+            self.p.wait()
+        for v in self.values:
+            for gate in "ab":
+                self.g.open(v, gate)
+        wait_for(lambda: not self.g.waiting(), "the gate scripts to end", timeout=30)
+
+
+@pytest.fixture()
+def gated(tmp_path):
+    made = []
+
+    def make(values, csvname):
+        tmp = str(tmp_path)
+        inp, common, runs = make_input(tmp, gated=True)
+        out = os.path.join(tmp, csvname)
+        args = sweep_cmd(inp, "-v", "x", *values, "-o", out, "-r", "y", "-q", *sargs(common))
+        made.append(GatedSweep(tmp, values, common, args))
+        return made[-1], out, runs
+
+    yield make
+    for s in made:
+        s.close()
+
+
+def test_kill_and_resume_runs_each_point_once(gated):
+    s, out, runs = gated(["1", "2", "3", "4"], "k.csv")
+    g = s.g
+    s.start()
+    g.wait("1", "a"), g.open("1", "a")
+    g.wait("1", "b"), g.open("1", "b")
+    g.wait("2", "a")                     # point 1 recorded, point 2 in its child process
+    assert [x["x"] for x in rows(out)] == ["1"] and rows(out)[0]["status"] == "ok"
+    s.kill()
+    g.open("2", "a")      # point 2's orphaned gate script may go on: nothing is left to run
+    wait_for(lambda: not g.waiting(), "point 2's gate script to end")
+    assert [x["x"] for x in rows(out)] == ["1"]
     assert runs_of(runs) == ["1"]            # point 2 was killed before its end
-    q = subprocess.run(args, cwd=tmp, capture_output=True, text=True, env=clean_env(),
-                       timeout=120)
+    for v in s.values:
+        g.open(v, "a"), g.open(v, "b")
+    q = subprocess.run([a for a in s.args if a != "-q"], cwd=s.tmp, capture_output=True,
+                       text=True, env=clean_env(), timeout=120)
     assert q.returncode == 0, q.stdout + q.stderr
     assert "1 already in k.csv, 3 to run" in q.stdout
     r = rows(out)
@@ -164,45 +287,56 @@ def test_kill_and_resume_runs_each_point_once(tmp_path):
     assert [float(x["y"]) for x in r] == pytest.approx([1 / 3, 2 / 3, 1, 4 / 3], rel=1e-14)
     assert runs_of(runs) == ["1", "2", "3", "4"]                # point 1 not run again
     # a third time: nothing left to run
-    q = subprocess.run(args, cwd=tmp, capture_output=True, text=True, env=clean_env(),
-                       timeout=120)
-    assert "0 to run" in q.stdout and len(rows(out)) == 4
+    q = subprocess.run([a for a in s.args if a != "-q"], cwd=s.tmp, capture_output=True,
+                       text=True, env=clean_env(), timeout=120)
+    assert "4 already in k.csv, 0 to run" in q.stdout and len(rows(out)) == 4
 
 
-def test_killed_at_random_times_every_point_exactly_once(tmp_path):
-    import random
-    rnd = random.Random(20260613)
-    tmp = str(tmp_path)
-    inp, common, runs = make_input(tmp, sleep=0.3)
-    out = os.path.join(tmp, "r.csv")
+def test_killed_at_known_points_every_point_exactly_once(gated):
+    """Killed mid-point (the first, and one after two rows), and between a point's end
+    and its row (twice), then run to the end: every point has one row; a point runs
+    again only when it was killed before its row was written."""
     values = [str(v) for v in range(1, 7)]
-    args = sweep_cmd(inp, "-v", "x", *values, "-o", out, "-r", "y", "-q", *sargs(common))
-    kills = 0
-    for attempt in range(12):
-        p = subprocess.Popen(args, cwd=tmp, stdout=subprocess.DEVNULL,
-                             stderr=subprocess.DEVNULL, env=clean_env())
-        try:
-            p.wait(timeout=rnd.uniform(0.3, 1.6))
-            break                                   # finished before the kill
-        except subprocess.TimeoutExpired:
-            os.kill(p.pid, signal.SIGKILL)
-            p.wait()
-            kills += 1
-        if os.path.exists(out) and len(rows(out)) == len(values):
-            break
-    time.sleep(0.5)
-    q = subprocess.run(args, cwd=tmp, capture_output=True, text=True, env=clean_env(),
-                       timeout=120)
+    s, out, runs = gated(values, "r.csv")
+    g = s.g
+
+    def through(v, gate):
+        g.wait(v, gate)
+        g.open(v, gate)
+
+    def recorded():
+        return [x["x"] for x in rows(out)] if os.path.exists(out) else []
+
+    s.start()                                      # 1: killed in point 1
+    g.wait("1", "a")
+    s.kill()
+    assert recorded() == [] and runs_of(runs) == []
+    s.start()                                      # 2: point 1 done, not recorded
+    through("1", "a")
+    g.wait("1", "b")
+    s.kill()
+    assert recorded() == [] and runs_of(runs) == ["1"]
+    s.start()                                      # 3: points 1, 2 recorded, killed in 3
+    through("1", "a"), through("1", "b"), through("2", "a"), through("2", "b")
+    g.wait("3", "a")
+    s.kill()
+    assert recorded() == ["1", "2"] and runs_of(runs) == ["1", "1", "2"]
+    s.start()                                      # 4: point 4 done, not recorded
+    through("3", "a"), through("3", "b"), through("4", "a")
+    g.wait("4", "b")
+    s.kill()
+    assert recorded() == ["1", "2", "3"] and runs_of(runs) == ["1", "1", "2", "3", "4"]
+    for v in values:
+        g.open(v, "a"), g.open(v, "b")
+    q = subprocess.run([a for a in s.args if a != "-q"], cwd=s.tmp, capture_output=True,
+                       text=True, env=clean_env(), timeout=120)
     assert q.returncode == 0, q.stdout + q.stderr
+    assert "3 already in r.csv, 3 to run" in q.stdout
     r = rows(out)
-    assert kills >= 2
     assert [x["x"] for x in r] == values and all(x["status"] == "ok" for x in r)
     assert [float(x["y"]) for x in r] == pytest.approx([int(v) / 3 for v in values],
                                                        rel=1e-14)
-    # every point ran to its end at least once, and no point recorded ran again after
-    # it was recorded (a point may rerun only if killed between its end and its row)
-    done = runs_of(runs)
-    assert set(done) == set(values) and len(done) <= len(values) + kills
+    assert runs_of(runs) == ["1", "1", "2", "3", "4", "4", "5", "6"]
 
 
 def test_row_cut_short_is_removed_and_header_must_match(tmp_path):
