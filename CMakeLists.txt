@@ -1,6 +1,6 @@
 # ASPH-TRIBO: adaptive SPH for elastic solids and dry-friction tools, as a LAMMPS package.
 cmake_minimum_required(VERSION 3.16)
-project(asphtribo VERSION 0.1.0 LANGUAGES C CXX)
+project(asphtribo VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -30,7 +30,9 @@ add_library(asphtribo_objs OBJECT ${ASPHTRIBO_SOURCES})
 set_target_properties(asphtribo_objs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(asphtribo_objs PUBLIC ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO ${LAMMPS_SRC}
                            ${MPI_CXX_INCLUDE_DIRS})
+# ASPHTRIBO_VERSION: the one version number, which the plugin prints when it loads
 target_compile_definitions(asphtribo_objs PUBLIC ${LAMMPS_SIZES} ASPHTRIBO_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX
+  ASPHTRIBO_VERSION="${PROJECT_VERSION}"
   ASPHTRIBO_INSTALL_POTENTIALS="${CMAKE_INSTALL_FULL_DATADIR}/asphtribo/potentials"
   ASPHTRIBO_SOURCE_POTENTIALS="${PROJECT_SOURCE_DIR}/potentials")
 target_link_libraries(asphtribo_objs PUBLIC Eigen3::Eigen)
@@ -134,3 +136,31 @@ if(ASPHTRIBO_ENABLE_TESTS)
   enable_testing()
   add_subdirectory(unittest)
 endif()
+
+# ---------------------------------------------------------------- environment
+# asphtribo-env.sh: `. build/asphtribo-env.sh` puts lmp_asph, the tools and the Python
+# modules of this build tree on PATH and PYTHONPATH (doc/tools.md); cmake --install
+# writes one for the install, into its bin/
+include(cmake/WriteEnvScript.cmake)
+set(_envpy "${CMAKE_BINARY_DIR}/python|${PROJECT_SOURCE_DIR}/tools")
+if(LAMMPS_PYTHON_DIR)
+  set(_envpy "${LAMMPS_PYTHON_DIR}|${_envpy}")
+endif()
+asphtribo_write_env(${CMAKE_BINARY_DIR}/asphtribo-env.sh ${CMAKE_BINARY_DIR}/asphtribo-env.sh
+  "the build tree ${CMAKE_BINARY_DIR}" "${CMAKE_BINARY_DIR}|${PROJECT_SOURCE_DIR}/tools"
+  "${_envpy}" "${CMAKE_BINARY_DIR}")
+set(_envpy "\${CMAKE_INSTALL_PREFIX}/${ASPHTRIBO_PYTHON_INSTALL_DIR}")
+if(IS_ABSOLUTE "${ASPHTRIBO_PYTHON_INSTALL_DIR}")
+  set(_envpy "${ASPHTRIBO_PYTHON_INSTALL_DIR}")
+endif()
+if(LAMMPS_PYTHON_DIR)
+  set(_envpy "${LAMMPS_PYTHON_DIR}|${_envpy}")
+endif()
+install(CODE "execute_process(COMMAND \${CMAKE_COMMAND}
+  -DOUT=\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/asphtribo-env.sh
+  -DSELF=\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/asphtribo-env.sh
+  \"-DWHAT=the install in \${CMAKE_INSTALL_PREFIX}\"
+  -DBIN=\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+  \"-DPY=${_envpy}\"
+  -DPLUGIN_DIR=\${CMAKE_INSTALL_PREFIX}/${ASPHTRIBO_PLUGIN_INSTALL_DIR}
+  -P ${PROJECT_SOURCE_DIR}/cmake/WriteEnvScript.cmake)")

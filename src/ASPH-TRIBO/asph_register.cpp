@@ -154,8 +154,8 @@ void asphtribo::load(LAMMPS *lmp, const char *how, void *regfunc, void *handle)
 #endif
   const int slots = hook ? install_clear_hook() : -1;
   if (lmp->comm->me != 0) return;
-  utils::logmesg(lmp, "ASPH-TRIBO {} ({}{}): {}\n", VERSION, how,
-                 added ? "" : ", styles present already", style_summary());
+  utils::logmesg(lmp, "ASPH-TRIBO {} loaded ({}{}) into LAMMPS {}: {}\n", VERSION, how,
+                 added ? "" : ", styles present already", lmp->version, style_summary());
   if (slots == 0)
     lmp->error->warning(FLERR, "ASPH-TRIBO cannot hook LAMMPS::post_create() in this LAMMPS "
                           "(statically linked?): its styles will not survive 'clear'");

@@ -13,7 +13,11 @@ class LAMMPS;
 
 namespace asphtribo {
 
-constexpr const char *VERSION = "0.1.0";
+// the package version: CMake's PROJECT_VERSION (CMakeLists.txt), the one source of it
+#ifndef ASPHTRIBO_VERSION
+#error "ASPHTRIBO_VERSION is not defined: build with CMake (CMakeLists.txt sets it)"
+#endif
+constexpr const char *VERSION = ASPHTRIBO_VERSION;
 
 // Put every style of the package into lmp's style maps; styles already there
 // are left alone. With `regfunc` and `handle` (from lammpsplugin_init), the
@@ -27,7 +31,8 @@ int register_styles(LAMMPS_NS::LAMMPS *lmp, void *regfunc = nullptr, void *handl
 int install_clear_hook();
 
 // register_styles() plus the clear hook, with one log line saying what was
-// loaded and how (`how`: "plugin", "lmp_asph", "python").
+// loaded, its version, how (`how`: "plugin", "lmp_asph", "python") and into which
+// LAMMPS: "ASPH-TRIBO 0.2.0 loaded (plugin) into LAMMPS 29 Sep 2021: atom style ...".
 void load(LAMMPS_NS::LAMMPS *lmp, const char *how, void *regfunc = nullptr,
           void *handle = nullptr);
 

@@ -12,8 +12,8 @@ import shutil
 import pytest
 
 from asph_testutil import (LAMMPS_VERSION, LMP_ASPH, NATIVE_PLUGIN_CLEAR, PLUGIN,
-                           PLUGIN_HOST_LMP, block_script, expect_error, new_lammps, run_lmp,
-                           run_python)
+                           PLUGIN_HOST_LMP, SOURCE, block_script, expect_error, new_lammps,
+                           run_lmp, run_python)
 
 # one asph system, run, `clear`, a second one: only works if the styles survive clear
 RUN = block_script(n=3) + """
@@ -133,6 +133,49 @@ def test_python_uses_this_builds_lammps():
     p = run_python("import asphtribo\nlmp = asphtribo.lammps(cmdargs=['-log', 'none', "
                    "'-screen', 'none'])\nprint('version', lmp.version())\n")
     assert p.returncode == 0 and f"version {LAMMPS_VERSION}" in p.out, p.out[-2000:]
+
+
+# ---- the version in the load line: CMakeLists.txt's project(... VERSION x.y.z)
+
+def cmake_version():
+    src = SOURCE or os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    with open(os.path.join(src, "CMakeLists.txt")) as f:
+        return re.search(r"project\(\s*asphtribo\s+VERSION\s+([0-9][0-9.]*)", f.read()).group(1)
+
+
+def lammps_date(number=LAMMPS_VERSION):
+    """20210929 -> '29 Sep 2021', as LAMMPS prints its version."""
+    months = "Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec".split()
+    return "%d %s %d" % (number % 100, months[number // 100 % 100 - 1], number // 10000)
+
+
+def load_line(out, how):
+    lines = re.findall(r"^ASPH-TRIBO (\S+) loaded \((%s)[^)]*\) into LAMMPS ([^:]+): " % how,
+                       out, re.M)
+    assert len(lines) == 1, out[-3000:]            # once per instance, not after `clear`
+    return lines[0][0], lines[0][2]
+
+
+def test_load_line_shows_the_cmake_version_lmp_asph():
+    p = run_lmp(SCRIPT)
+    assert p.returncode == 0, p.out[-2000:]
+    assert load_line(p.out, "lmp_asph") == (cmake_version(), lammps_date())
+
+
+@pytest.mark.skipif(not PLUGIN_HOST_LMP or not os.path.exists(PLUGIN_HOST_LMP),
+                    reason="no LAMMPS with PLUGIN was built (ASPHTRIBO_PLUGIN_HOST=OFF)")
+def test_load_line_shows_the_cmake_version_plugin():
+    p = run_lmp(f"plugin load {PLUGIN}\n", exe=PLUGIN_HOST_LMP)
+    assert p.returncode == 0, p.out[-2000:]
+    assert load_line(p.out, "plugin") == (cmake_version(), lammps_date())
+
+
+def test_load_line_shows_the_cmake_version_python():
+    p = run_python("import asphtribo\nlmp = asphtribo.lammps(cmdargs=['-log', 'none', "
+                   "'-nocite'])\nprint('module', asphtribo.__version__)\nlmp.close()\n")
+    assert p.returncode == 0, p.out[-2000:]
+    assert load_line(p.out, "python") == (cmake_version(), lammps_date())
+    assert "module %s" % cmake_version() in p.out
 
 
 def test_python_load_rejects_non_instance():

@@ -1,6 +1,7 @@
-"""compute asph/atom: 23 per-atom columns against the per-atom arrays read through
-the Python module, p and c of the ideal-gas EOS (doc/model.md section 4), kernel semi-axes,
-group restriction, dump custom, compute reduce, 1 vs 2 MPI ranks, bad arguments."""
+"""compute asph/atom: 30 per-atom columns against the per-atom arrays read through
+the Python module, p and c of the ideal-gas EOS (doc/model.md section 4), kernel
+semi-axes, the ellipsoid for OVITO (radii and quaternion turned back into G), group
+restriction, dump custom, compute reduce, 1 vs 2 MPI ranks, bad arguments."""
 
 import re
 
@@ -10,7 +11,8 @@ from lammps import LMP_STYLE_ATOM, LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY, LMP_TYPE_VE
 
 from asph_testutil import block_script, expect_error, new_lammps, run_lmp
 
-NCOLS = 23
+NCOLS = 30
+NOLD = 23      # columns 1-23 (before the radii 24-26 and the quaternion 27-30)
 
 
 def random_state(lmp, seed=3):
@@ -30,7 +32,7 @@ def random_state(lmp, seed=3):
 
 
 def expected(lmp, h_cr, groupmask=None):
-    """The 23 columns from the atom arrays, in the current local order."""
+    """Columns 1-23 from the atom arrays, in the current local order."""
     G = np.array(lmp.numpy.extract_atom("smd_data_9"), copy=True)
     S = np.array(lmp.numpy.extract_atom("smd_stress"), copy=True)
     rho = np.array(lmp.numpy.extract_atom("rho"), copy=True)
@@ -68,7 +70,7 @@ def test_columns_equal_atom_arrays(h_cr):
     got = peratom(lmp)
     ref = expected(lmp, h_cr or 1.4)
     assert got.shape == (64, NCOLS)
-    np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(got[:, :NOLD], ref, rtol=1e-12, atol=1e-14)
     u0 = np.array(lmp.numpy.extract_atom("esph")) == 0.0
     assert u0.any() and not got[u0, 17].any() and not got[u0, 18].any()   # p = c = 0 at u = 0
     assert (got[~u0, 18] > 0).all()
@@ -89,12 +91,14 @@ def test_group_restriction_unset_G_and_zero_rho():
     lmp.numpy.extract_atom("rho")[top] = 0.0
     lmp.commands_string("compute a low asph/atom\ncompute b all asph/atom\nrun 0")
     low = np.array(lmp.numpy.extract_atom("x"))[:, 2] < 1.5
-    np.testing.assert_allclose(peratom(lmp, "a"), expected(lmp, 1.4, low), rtol=1e-12, atol=1e-14)
-    assert not peratom(lmp, "a")[~low].any()
+    np.testing.assert_allclose(peratom(lmp, "a")[:, :NOLD], expected(lmp, 1.4, low),
+                               rtol=1e-12, atol=1e-14)
+    assert not peratom(lmp, "a")[~low].any()        # also the quaternion: 0 0 0 0
     b = peratom(lmp, "b")
     assert np.isfinite(b).all()
     top = np.array(lmp.numpy.extract_atom("x"))[:, 2] > 2.5
-    assert not b[top][:, [18, 19, 20, 21, 22]].any()
+    assert not b[top][:, [18, 19, 20, 21, 22, 23, 24, 25]].any()
+    np.testing.assert_array_equal(b[top][:, 26:30], np.broadcast_to([0, 0, 0, 1], (top.sum(), 4)))
     lmp.close()
 
 
@@ -108,6 +112,125 @@ def test_asph_shape_semi_axes_and_det():
     np.testing.assert_allclose(got[:, 22], 1e-3, rtol=1e-12)
     np.testing.assert_allclose(got[:, 17], 0.4 * 2.648, rtol=1e-14)          # p
     np.testing.assert_allclose(got[:, 18], np.sqrt(1.4 * 0.4), rtol=1e-14)   # c
+    lmp.close()
+
+
+# ---- the ellipsoid for OVITO: radii (24-26) and quaternion X Y Z W (27-30)
+
+def quat_matrix(q):
+    """Rotation matrix of the unit quaternion (x, y, z, w) (Shoemake's, OVITO's)."""
+    x, y, z, w = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def rebuild_G(row, scale=1.0):
+    """G = R diag(scale / r_k) R^T from the radii r and the quaternion of one row, and R."""
+    R = quat_matrix(row[26:30])
+    return R @ np.diag(scale / row[23:26]) @ R.T, R
+
+
+def rotation_T(phi, psi, theta):
+    """Eq. 9 with the erratum of T(3,1) (doc/asph_shape.md), degrees: row k = axis k."""
+    f, p, t = np.radians([phi, psi, theta])
+    cf, sf, cp, sp, ct, st = np.cos(f), np.sin(f), np.cos(p), np.sin(p), np.cos(t), np.sin(t)
+    return np.array([[cp * cf, cp * sf, -sp],
+                     [st * sp * cf - ct * sf, st * sp * sf + ct * cf, cp * st],
+                     [ct * sp * cf + st * sf, ct * sp * sf - st * cf, cp * ct]])
+
+
+def check_ellipsoids(got, G, scale=1.0):
+    """Every row: unit quaternion with W >= 0, a proper rotation (det +1), the radii a
+    permutation of columns 20-22 times scale, and G rebuilt to round-off."""
+    for row, g in zip(got, G):
+        g = g.reshape(3, 3)
+        assert abs(np.linalg.norm(row[26:30]) - 1.0) < 1e-14 and row[29] >= 0.0
+        back, R = rebuild_G(row, scale)
+        assert abs(np.linalg.det(R) - 1.0) < 1e-14
+        np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-14)
+        np.testing.assert_allclose(np.sort(row[23:26]), np.sort(scale * row[19:22]), rtol=1e-14)
+        np.testing.assert_allclose(back, 0.5 * (g + g.T), rtol=0, atol=1e-13 * abs(g).max())
+
+
+@pytest.mark.parametrize("scale", [None, 0.05])
+def test_radii_and_quaternion_rebuild_sheared_G(scale):
+    """Random symmetric positive definite G (sheared: no zero off-diagonal): R diag(s/r) R^T
+    from the radii and the quaternion is G to round-off. Catches radii not in the
+    quaternion's axis order, a transposed rotation, (w, x, y, z) order, a left-handed
+    frame, the scale not applied."""
+    lmp = new_lammps()
+    lmp.commands_string(block_script(n=4))
+    rng = np.random.default_rng(7)
+    g = lmp.numpy.extract_atom("smd_data_9")
+    for i in range(lmp.extract_global("nlocal")):
+        a = rng.normal(size=(3, 3))
+        g[i] = (0.05 * a @ a.T + 0.02 * np.eye(3)).ravel()
+    lmp.command("compute a all asph/atom" + (f" scale {scale}" if scale else ""))
+    lmp.command("run 0")
+    G = np.array(lmp.numpy.extract_atom("smd_data_9"), copy=True)
+    got = peratom(lmp)
+    assert (abs(G[:, [1, 2, 5]]) > 1e-5).all()            # every G12, G13, G23 non-zero
+    check_ellipsoids(got, G, scale or 1.0)
+    lmp.close()
+
+
+SHAPES = [  # G11 G22 G33 phi psi theta
+    (0.2, 0.1, 0.05, 10, 25, 20), (0.2, 0.1, 0.05, 45, 45, 45), (0.3, 0.2, 0.1, 120, -70, 200),
+    (0.2, 0.2, 0.05, 10, 25, 60), (0.2, 0.05, 0.05, -30, 60, 15), (0.2, 0.2, 0.2, 10, 25, 60)]
+
+
+@pytest.mark.parametrize("shape", SHAPES, ids=[" ".join(map(str, s)) for s in SHAPES])
+def test_rotated_asph_shape_rebuilds(shape):
+    """asph_shape with angles, also with two or three equal G_ii: G rebuilt to
+    round-off; the radius of a distinct G_ii points along that row of T."""
+    lmp = new_lammps()
+    lmp.commands_string(block_script(n=2) + "asph_shape all {} {} {} {} {} {}\n".format(*shape)
+                        + "compute a all asph/atom\nrun 0")
+    got = peratom(lmp)
+    check_ellipsoids(got, np.array(lmp.numpy.extract_atom("smd_data_9")))
+    T = rotation_T(*shape[3:])
+    for k in range(3):
+        if sum(abs(shape[k] - shape[j]) < 1e-12 for j in range(3)) == 1:
+            R = quat_matrix(got[0, 26:30])
+            col = int(np.argmin(abs(got[0, 23:26] - 1 / shape[k])))
+            assert abs(got[0, 23 + col] - 1 / shape[k]) < 1e-12
+            assert abs(abs(R[:, col] @ T[k]) - 1.0) < 1e-13
+    lmp.close()
+
+
+def test_quaternion_known_values():
+    """Small angles: the frame is T^T itself (each lab axis keeps its own principal
+    axis), radii (1/G11, 1/G22, 1/G33) in that order; zero angles: identity, exactly,
+    also with equal G_ii; all equal: identity at any angles."""
+    lmp = new_lammps()
+    cases = [((0.2, 0.1, 0.05, 10, 25, 20), None), ((0.2, 0.1, 0.05, 0, 0, 0), [0, 0, 0, 1]),
+             ((0.2, 0.2, 0.1, 0, 0, 0), [0, 0, 0, 1]), ((0.2, 0.2, 0.2, 10, 25, 60), [0, 0, 0, 1])]
+    lmp.commands_string(block_script(n=2) + "compute a all asph/atom")
+    for shape, q in cases:
+        lmp.commands_string("asph_shape all {} {} {} {} {} {}\nrun 0".format(*shape))
+        got = peratom(lmp)
+        np.testing.assert_allclose(got[:, 23:26], np.broadcast_to(1 / np.array(shape[:3]), (8, 3)),
+                                   rtol=1e-13)
+        if q is None:
+            np.testing.assert_allclose(quat_matrix(got[0, 26:30]), rotation_T(*shape[3:]).T,
+                                       atol=1e-14)
+        else:
+            np.testing.assert_allclose(got[:, 26:30], np.broadcast_to(q, (8, 4)), atol=1e-15)
+    lmp.close()
+
+
+def test_equal_eigenvalues_do_not_depend_on_the_solver():
+    """G of (0.2, 0.2, 0.05) turned about its symmetry axis z by phi is the same G up to
+    round-off, whose two equal eigenvalues leave the eigenvectors in the xy plane to
+    the solver: the quaternion must not follow that choice (it is identity)."""
+    lmp = new_lammps()
+    lmp.commands_string(block_script(n=2) + "compute a all asph/atom")
+    quats = []
+    for phi in (0, 17, 30, 45, 60, 89):
+        lmp.commands_string(f"asph_shape all 0.2 0.2 0.05 {phi} 0 0\nrun 0")
+        quats.append(peratom(lmp)[0, 26:30])
+    np.testing.assert_allclose(quats, np.broadcast_to([0, 0, 0, 1], (6, 4)), atol=1e-12)
     lmp.close()
 
 
@@ -159,7 +282,7 @@ def thermo_values(out):
 
 
 def test_one_and_two_ranks_agree():
-    """Reductions of all 23 columns on 1 and 2 MPI ranks: catches per-rank state
+    """Reductions of all 30 columns on 1 and 2 MPI ranks: catches per-rank state
     (asph_shape setting only rank 0's atoms, or logging rank 0's local count)."""
     one = run_lmp(MPI_SCRIPT, np=1)
     two = run_lmp(MPI_SCRIPT, np=2)
@@ -223,6 +346,10 @@ ERRORS = [
     ("compute a all asph/atom h_cr abc", "compute asph/atom: h_cr = 'abc' is not a number"),
     ("compute a all asph/atom h_cr 0.5", "compute asph/atom: h_cr = 0.5 must be finite and >= 1"),
     ("compute a all asph/atom h_cr inf", "compute asph/atom: h_cr = inf must be finite and >= 1"),
+    ("compute a all asph/atom scale", "compute asph/atom: keyword 'scale' needs a value"),
+    ("compute a all asph/atom scale x", "compute asph/atom: scale = 'x' is not a number"),
+    ("compute a all asph/atom scale 0", "compute asph/atom: scale = 0 must be finite and > 0"),
+    ("compute a all asph/atom scale -1", "compute asph/atom: scale = -1 must be finite and > 0"),
     ("compute a nogroup asph/atom", "Could not find compute group ID"),
 ]
 
@@ -233,7 +360,7 @@ def test_bad_argument_is_an_error(cmd, msg):
 
 
 def test_error_count_and_atom_style():
-    assert len(ERRORS) == 6 and len({m for _, m in ERRORS}) == len(ERRORS)
+    assert len(ERRORS) == 10 and len({m for _, m in ERRORS}) == len(ERRORS)
     atomic = block_script(n=2, extra="compute a all asph/atom")
     expect_error(atomic.replace("atom_style asph", "atom_style atomic"),
                  re.escape("compute asph/atom: requires atom_style asph, not 'atomic'"))
