@@ -6,7 +6,9 @@
 # equilibrium, 10 uN, 20 um) and the preset paper-numbers (the paper read literally
 # with K = K_x, at the paper's load per particle, 284 nN on this 256-particle slider,
 # 10 um); print the friction coefficient statistics and the energy balance of each
-# beside the paper's, and write the friction plots.
+# beside the paper's, and write the friction plots. Then every quantitative figure of
+# the paper in its quick mode (tools/asph-figures --quick: Fig. 2a-5d on the small
+# systems, 2.5 um each, about 3 minutes on 2 free cores) and print its summary table.
 #
 # usage: bash tools/main-job.sh [output-dir]      (default: <build-dir>/main-job)
 #   env: BUILD=build-dir (default build), NP=MPI ranks (default min(nproc, 4)),
@@ -21,6 +23,9 @@
 #   mu-stats-paper-numbers.json   the preset's
 #   friction.png, friction-paper-numbers.png   F_fri, F_nor and mu against sliding distance
 #   smooth.*.restart    periodic restart files of the default run's sliding stage
+#   figures/            asph-figures --quick: fig2a.png ... fig5d.png, fig*.csv (ours
+#                       beside the paper's), summary.md and summary.csv (also printed),
+#                       runs.csv, the runs' logs in figures/runs/
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
@@ -85,4 +90,10 @@ $py "$repo/tools/asph-plot" friction log.smooth --label "smooth, 10 uN, reading 
 $py "$repo/tools/asph-plot" friction log.paper-numbers --label "smooth, 284 nN, reading paper-numbers" \
     -o friction-paper-numbers.png
 echo "main-job: statistics in $out/mu-stats.txt, plots in $out/friction.png, $out/friction-paper-numbers.png"
-echo "main-job: doc/results.md says what the two readings' numbers mean"
+
+# --- 5. every figure of the paper, quick mode (doc/tools.md, asph-figures) ----------
+echo "main-job: tools/asph-figures --quick (Fig. 2a-5d, 11 short runs, about 3 min on 2 free cores)"
+start=$(date +%s)
+$py "$repo/tools/asph-figures" --quick --force -o "$out/figures" --np "$np" --lmp "$lmp"
+echo "main-job: figures finished in $(( $(date +%s) - start )) s: $out/figures (summary.md, fig*.png, fig*.csv)"
+echo "main-job: doc/results.md says what the readings' numbers mean"
