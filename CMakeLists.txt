@@ -122,7 +122,7 @@ install(CODE "execute_process(COMMAND \${CMAKE_COMMAND}
   -DLMP_ASPH=\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/lmp_asph
   -DPOTENTIALS=\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/asphtribo/potentials
   -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/WritePyConfig.cmake)")
-install(PROGRAMS tools/asph-build tools/asph-sweep tools/asph-analyze tools/asph-plot
+install(PROGRAMS tools/asph-build tools/asph-sweep tools/asph-analyze tools/asph-plot tools/asph-figures
         DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY tools/asphtribo_tools DESTINATION ${ASPHTRIBO_PYTHON_INSTALL_DIR}
         PATTERN __pycache__ EXCLUDE)
