@@ -37,16 +37,8 @@ import time
 
 import numpy as np
 
-from . import __version__
+from . import add_version
 from . import analysis
-
-try:
-    from . import add_version
-except ImportError:                      # a package without the shared --version
-    def add_version(parser):
-        parser.add_argument("--version", action="version",
-                            version="%(prog)s " + __version__ + " (ASPH-TRIBO)",
-                            help="print the version and exit")
 
 # the paper's numbers (its text; 5d's slope from its N_am = 3 mean and intercept)
 PAPER = {
@@ -661,7 +653,13 @@ def make_figures(mode="quick", out="figures", figures=None, np_=2, mpirun="mpiru
             rows += [[f, q, _g(p) if not isinstance(p, str) else p,
                       "not available (%s)" % why, "-"] for q, p in PLACEHOLDER[f]]
             continue
-        rows += [r.cells() for r in MAKERS[f](figs[f], out)]
+        try:
+            rows += [r.cells() for r in MAKERS[f](figs[f], out)]
+        except (KeyError, ValueError, IndexError, analysis.AnalysisError) as e:
+            say("asph-figures: Fig. %s: %s: %s" % (f, type(e).__name__, e))
+            rows += [[f, q, _g(p) if not isinstance(p, str) else p,
+                      "not available (%s: %s)" % (type(e).__name__, e), "-"]
+                     for q, p in PLACEHOLDER[f]]
     write_summary(out, rows, mode, cases, wall)
     return rows
 
@@ -709,24 +707,24 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true",
                     help="shorter slides (2.5 um) and fewer cases: a few minutes on 2 "
                     "cores (default: the full set, 10 um smooth and 5 um sinusoidal)")
-    ap.add_argument("-o", "--output", default="figures",
+    ap.add_argument("-o", "--output", default="figures", metavar="DIR",
                     help="output directory: figures, tables, summary; the runs in "
                     "OUTPUT/runs (default ./figures)")
     ap.add_argument("--only", nargs="+", choices=FIGURES, metavar="FIG",
                     help="make only these figures (%s); the others' summary rows say "
                     "'not run'" % ", ".join(FIGURES))
-    ap.add_argument("--np", type=int, default=2, dest="np_",
+    ap.add_argument("--np", type=int, default=2, dest="np_", metavar="N",
                     help="MPI ranks per run (default 2; 1: no mpirun)")
-    ap.add_argument("--mpirun", default="mpirun",
+    ap.add_argument("--mpirun", default="mpirun", metavar="CMD",
                     help="MPI launcher command, '-np N' is added (default mpirun)")
     ap.add_argument("--lmp", help="lmp_asph executable (default: $ASPHTRIBO_LMP_ASPH, the "
                     "asphtribo module's, build/lmp_asph, or lmp_asph on PATH)")
-    ap.add_argument("--examples", help="the examples folder (default: the source tree's "
+    ap.add_argument("--examples", metavar="DIR", help="the examples folder (default: the source tree's "
                     "or the installed share/asphtribo/examples)")
-    ap.add_argument("--pot", help="material file (default: potentials/SiO2_alpha.asph)")
+    ap.add_argument("--pot", metavar="FILE", help="material file (default: potentials/SiO2_alpha.asph)")
     ap.add_argument("--force", action="store_true",
                     help="run every case again, even if its complete log is in OUTPUT/runs")
-    ap.add_argument("--timeout", type=float, default=3600,
+    ap.add_argument("--timeout", type=float, default=3600, metavar="S",
                     help="seconds allowed per run (default 3600)")
     ap.add_argument("--dry-run", action="store_true",
                     help="print the lmp_asph commands and stop")
