@@ -32,7 +32,11 @@ def cmake_version():
         return re.search(r"project\(\s*asphtribo\s+VERSION\s+([0-9][0-9.]*)", f.read()).group(1)
 
 
-@pytest.mark.parametrize("name", ["asph-build", "asph-analyze", "asph-plot", "asph-sweep"])
+NAMES = [n for n in ("asph-build", "asph-analyze", "asph-plot", "asph-sweep", "asph-figures")
+         if os.path.exists(os.path.join(TOOLS, n))]
+
+
+@pytest.mark.parametrize("name", NAMES)
 def test_version_is_the_cmake_project_version(name):
     p = tool(name, "--version")
     assert p.returncode == 0 and p.stdout.strip() == "%s %s (ASPH-TRIBO)" % (name, cmake_version()), \
@@ -77,6 +81,15 @@ def test_outputs_in_missing_folders_are_written(files):
     assert os.path.isdir(os.path.join(d, "runs/s/s.logs"))
 
 
+@pytest.mark.skipif("asph-figures" not in NAMES, reason="no asph-figures")
+def test_figures_output_in_a_missing_folder(files):
+    # a stand-in lmp_asph that fails at once: the summary is still written
+    d = str(files)
+    p = tool("asph-figures", "-o", "figs/new", "--only", "2a", "--np", "1", "--lmp", "/bin/false",
+             cwd=d)
+    assert p.returncode == 0 and os.path.getsize(os.path.join(d, "figs/new/summary.md")) > 0, p.out
+
+
 MALFORMED = [
     ("asph-build",),                                              # no -o
     ("asph-build", "-o", "x.data", "--slider", "2", "2"),         # two of three sizes
@@ -106,7 +119,11 @@ MALFORMED = [
     ("asph-sweep", "in.ok", "-v", "x", "1", "-o", "ab.csv"),      # another sweep's CSV
     ("asph-sweep", "in.ok", "-v", "x", "--values-file", "nofile", "-o", "s.csv"),
     ("asph-sweep", "in.ok", "-v", "x", "1", "-o", "afile/s.csv"),
-]
+] + ([
+    ("asph-figures", "--only", "9z", "--dry-run"),
+    ("asph-figures", "--np", "two"),
+    ("asph-figures", "--examples", "nowhere", "--dry-run"),
+] if "asph-figures" in NAMES else [])
 
 
 @pytest.mark.parametrize("call", MALFORMED, ids=[" ".join(c) for c in MALFORMED])
