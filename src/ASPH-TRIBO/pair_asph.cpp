@@ -564,6 +564,14 @@ void PairASPH::init_style()
     error->all(FLERR, "pair_style asph requires ghost velocities: use comm_modify vel yes");
   if (domain->dimension != 3)
     error->all(FLERR, "pair_style asph is 3-d only (the kernel normalisation of eq. 10)");
+  // a loop asked for by $ASPHTRIBO_ISA runs or the run stops: the loop is picked when
+  // the library loads and falls back to a narrower one if the CPU lacks that ISA
+  const char *isa = getenv("ASPHTRIBO_ISA");
+  if (isa && *isa && strcmp(isa, pk::cluster_loop_isa()) != 0)
+    error->all(FLERR,
+               "pair_style asph: ASPHTRIBO_ISA = '{}' names no vector loop that this CPU and "
+               "build can run (known: avx512, avx2, baseline; unset, the widest one runs)",
+               isa);
   if (force->ftm2v != 1.0 || force->nktv2p != 1.0 || force->mvv2e != 1.0)
     error->all(FLERR,
                "pair_style asph needs units in which force = mass length/time^2 and pressure = "

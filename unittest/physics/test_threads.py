@@ -5,7 +5,8 @@ agrees with LAMMPS' f.r virial.
 
 The system is test_parallel's block (anisotropic, rotated, random S, rho, u, v). The
 thread count comes from OMP_NUM_THREADS (pair_asph.cpp), the loop from ASPHTRIBO_ISA
-(pair_asph_cluster.cpp; a CPU without that ISA falls back to a narrower one)."""
+(pair_asph_cluster.cpp), each that the CPU has; asking for one it lacks is an error
+(test_vector_loops.py), so the loop named is the loop that ran."""
 
 import json
 import os
@@ -15,6 +16,7 @@ import pytest
 
 from asph_testutil import run_python
 from test_parallel import DRIVER, FIELDS, assert_same, load, script_head, write_block
+from test_vector_loops import ISAS
 
 VIRIAL_BODY = r'''
 lmp.commands_string(%(head)r)
@@ -97,7 +99,7 @@ def virial(d, newton, threads, isa=None, np_=1):
 # Catches: a per-pair virial that differs from f.r (a wrong component, a missing half,
 # the ghost j side counted on both ranks or on neither), a per-atom virial that a second
 # thread changes, and an ISA whose vector loop tallies differently.
-@pytest.mark.parametrize("isa", ["avx512", "avx2", "baseline"])
+@pytest.mark.parametrize("isa", ISAS)
 @pytest.mark.parametrize("newton", ["on", "off"])
 def test_per_pair_virial_on_threads(workdir, newton, isa):
     one = virial(workdir, newton, 1, isa)

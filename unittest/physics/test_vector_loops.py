@@ -2,15 +2,17 @@
 small fully periodic box whose cutoff reaches over several periodic images, against
 the numpy transcription of test_pair_reference.py summed over the images: every
 ordered pair (i, image of j) within the cutoff once, self-images included. Run for
-each vector loop the CPU has (AVX-512, AVX2, baseline; ASPHTRIBO_ISA) and for
-newton on and off.
+each vector loop the CPU has (AVX-512, AVX2, baseline; ASPHTRIBO_ISA), in both
+precisions (`precision double|mixed`) and for newton on and off; a loop the CPU lacks
+(or an unknown name) asked for by ASPHTRIBO_ISA is a LAMMPS error, not a fall-back.
 
 Catches: an owned-ghost pair computed on both sides or on neither (the per-lane rule
 or its per-cluster shortcut, e.g. a reversed comparison: errors of order 1), the
 self pair of a cluster counted twice or not at all, a lane of a partly filled cluster
 that adds something, a pair dropped by the bounding-box tests, a loop compiled for
 one instruction set that differs from the others, the dispatch ignoring
-ASPHTRIBO_ISA."""
+ASPHTRIBO_ISA or falling back silently, a float loop whose error exceeds float
+round-off (RTOL; measured: at most 3e-7)."""
 
 import json
 import os
@@ -22,6 +24,9 @@ from asph_testutil import run_python
 from test_pair_reference import MASSES, reference
 
 BOX, CUT, N = 3.0, 4.2, 21    # 21 atoms: two full clusters of 8 and one of 5
+# the largest relative error against the reference, per precision (doc/pair_asph.md,
+# Precision: float per pair, sums in double)
+RTOL = {"double": 1e-12, "mixed": 1e-6}
 
 
 def cpu_flags():
@@ -94,7 +99,7 @@ region box block 0 {box} 0 {box} 0 {box}
 create_box 2 box
 mass 1 {m1}
 mass 2 {m2}
-pair_style asph alpha_W 0.1 h_cr 1.4 alpha_Pi 2 beta_Pi 5 eps 0.01 shear 30
+pair_style asph alpha_W 0.1 h_cr 1.4 alpha_Pi 2 beta_Pi 5 eps 0.01 shear 30 precision {prec}
 pair_coeff * * {cut}
 fix int all asph
 ''')
@@ -110,7 +115,8 @@ get = lambda name: np.array(lmp.numpy.extract_atom(name))[order].tolist()
 L = np.array(lmp.numpy.extract_fix("int", LMP_STYLE_ATOM, LMP_TYPE_ARRAY))[order].tolist()
 out = dict(f=get("f"), drho=get("drho"), du=get("desph"), L=L)
 lmp.close()
-out["isa"] = re.search(r"vector loop: (\\w+)", open("log.child").read()).group(1)
+out["isa"], out["prec"] = re.search(r"vector loop: (\\w+), precision (\\w+)",
+                                    open("log.child").read()).groups()
 json.dump(out, open("out.json", "w"))
 """
 
@@ -121,25 +127,42 @@ def sys_ref():
     return c, reference_periodic(c)
 
 
-def run_child(c, isa, newton, tmp_path):
+def run_child(c, isa, newton, tmp_path, prec="double", ok=True):
     with open(tmp_path / "system.json", "w") as f:
         json.dump({k: np.asarray(v).tolist() for k, v in c.items()}, f)
     p = run_python(CHILD.format(isa=isa, newton=newton, box=BOX, cut=CUT, m1=MASSES[1],
-                                m2=MASSES[2]), cwd=str(tmp_path))
+                                m2=MASSES[2], prec=prec), cwd=str(tmp_path))
+    if not ok:
+        return p
     assert p.returncode == 0, p.out[-3000:]
     with open(tmp_path / "out.json") as f:
         return json.load(f)
 
 
-@pytest.mark.parametrize("newton", ["on", "off"])
+@pytest.mark.parametrize("prec,newton", [("double", "on"), ("double", "off"), ("mixed", "on")])
 @pytest.mark.parametrize("isa", ISAS)
-def test_loop_matches_image_sum(sys_ref, isa, newton, tmp_path):
+def test_loop_matches_image_sum(sys_ref, isa, prec, newton, tmp_path):
     c, ref = sys_ref
     # the cutoff reaches beyond the box: self-images and several images of each pair
     assert CUT > BOX
-    got = run_child(c, isa, newton, tmp_path)
-    assert got["isa"] == isa
+    got = run_child(c, isa, newton, tmp_path, prec)
+    assert (got["isa"], got["prec"]) == (isa, prec)
+    worst = 0.0
     for name in ("f", "drho", "du", "L"):
         err = np.abs(np.array(got[name]) - ref[name]).max() / np.abs(ref[name]).max()
-        print(f"{isa} newton {newton} {name}: relative error {err:.3g}")
-        assert err < 1e-12, name
+        print(f"{isa} {prec} newton {newton} {name}: relative error {err:.3g}")
+        assert err < RTOL[prec], name
+        worst = max(worst, err)
+    if prec == "mixed":
+        assert worst > 1e-10    # float is used
+
+
+# Catches: a loop asked for that does not run (a silent fall-back to a narrower one),
+# and an unknown name taken as the default. On a CPU without AVX-512 (or AVX2) those
+# cases check the error; here every ISA the CPU lacks and a name that exists nowhere.
+@pytest.mark.parametrize("isa", [i for i in ("avx512", "avx2", "sse9") if i not in ISAS])
+def test_loop_the_cpu_cannot_run_is_an_error(sys_ref, isa, tmp_path):
+    p = run_child(sys_ref[0], isa, "on", tmp_path, ok=False)
+    assert p.returncode != 0 and not (tmp_path / "out.json").exists(), p.out[-2000:]
+    log = (tmp_path / "log.child").read_text() + p.out    # (2021: the log; 2025: raised)
+    assert f"pair_style asph: ASPHTRIBO_ISA = '{isa}' names no vector loop" in log, log[-2000:]
