@@ -6,6 +6,8 @@
 * ``wavelength`` / ``amplitude``: mean mu against N_wl / N_am, with the fit; the
   amplitude plot marks the fit's value at N_am = 0 (Fig. 5c, 5d).
 * ``gtensor``: mean G_ij against time (Fig. 4b).
+* ``particles``: one frame of a dump, each particle's kernel ellipsoid seen along one
+  axis, coloured by a column (module :mod:`asphtribo_tools.particles`).
 
 Every figure is ``size`` inches (default 8 x 6) at ``dpi`` (default 100), so its PNG is
 exactly 800 x 600 pixels by default (no tight bounding box).
@@ -175,6 +177,61 @@ def _size(s):
         raise argparse.ArgumentTypeError("%r: give WxH in inches, e.g. 8x6" % s) from None
 
 
+def _dump_error():
+    from .particles import DumpError
+    return DumpError
+
+
+def _scale_arg(s):
+    import argparse
+    if s == "auto":
+        return s
+    try:
+        v = float(s)
+    except ValueError:
+        v = -1.0
+    if not v > 0:
+        raise argparse.ArgumentTypeError("%r: 'auto' or a number > 0" % s)
+    return v
+
+
+def _particles_args(sub):
+    p = sub.add_parser("particles", help="a dump's particles as ellipses (OVITO's ellipsoids "
+                       "seen along one axis), coloured by a column")
+    p.add_argument("dump", help="LAMMPS text dump with x y z and compute asph/atom's "
+                   "c_ID[24] ... c_ID[30] (doc/compute_asph_atom.md)")
+    p.add_argument("-o", "--output", help="PNG file (default: DUMP.png)")
+    p.add_argument("--color", default="type",
+                   help="dump column that colours the particles (default type), e.g. c_a[16]")
+    p.add_argument("--frame", type=int, default=-1,
+                   help="frame index in the dump, 0 = first, negative from the end "
+                   "(default -1, the last)")
+    p.add_argument("--view", default="xz", choices=("xz", "yz", "xy"),
+                   help="the two lab axes in the picture, horizontal first; the particles "
+                   "are seen along the third (default xz: the side view, sliding to the right)")
+    p.add_argument("--depth", nargs=2, type=float, metavar=("LO", "HI"),
+                   help="only particles with the third coordinate in [LO, HI] "
+                   "(default: all; the nearest are drawn on top)")
+    p.add_argument("--scale", type=_scale_arg, default="auto",
+                   help="multiply the radii by this; auto (default): the median largest "
+                   "radius becomes half the median nearest-neighbour distance")
+    p.add_argument("--radii", nargs=3, metavar="COL",
+                   help="the three radius columns (default: c_ID[24..26], or LAMMPS' "
+                   "shapex shapey shapez halved)")
+    p.add_argument("--quat", nargs=4, metavar="COL",
+                   help="the quaternion columns, X Y Z W (default: c_ID[27..30], or "
+                   "quati quatj quatk quatw)")
+    p.add_argument("--cmap", default="viridis",
+                   help="matplotlib colour map for a continuous column (default viridis)")
+    p.add_argument("--range", nargs=2, type=float, metavar=("LO", "HI"), dest="crange",
+                   help="colour scale limits (default: the column's min and max)")
+    p.add_argument("--clabel", help="colour bar label (default: the column's name)")
+    p.add_argument("--size", type=_size, default=(8, 4), help="inches WxH (default 8x4)")
+    p.add_argument("--dpi", type=float, default=100, help="dots per inch (default 100)")
+    p.add_argument("--title", help="figure title (default: file, step, count, radius factor)")
+    return p
+
+
 def main(argv=None):
     import argparse
 
@@ -185,12 +242,14 @@ def main(argv=None):
         description="Draw the paper's figures as PNG from LAMMPS logs, CSV files and sweep "
         "CSVs: friction (F_fri, F_nor, mu vs sliding distance), load, wavelength, "
         "amplitude (mean mu vs the swept variable, with the linear fit), gtensor (mean "
-        "G_ij vs time).",
+        "G_ij vs time); and particles (a dump's kernel ellipsoids, without OVITO).",
         epilog="Examples:\n  asph-plot friction log.g01 log.g005 --label 'G33=0.1' "
         "'G33=0.05' -o fig2.png\n  asph-plot load load.csv --x load --xscale 1e-3 "
         "--xlabel 'load (uN)' -o fig3b.png\n"
         "  asph-plot amplitude amp.csv --x N_am -o fig5d.png\n"
-        "  asph-plot gtensor log.lammps -o fig4b.png\nSee doc/tools.md.",
+        "  asph-plot gtensor log.lammps -o fig4b.png\n"
+        "  asph-plot particles dump.smooth --color c_a[16] -o particles.png\n"
+        "See doc/tools.md.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     add_version(ap)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -233,12 +292,22 @@ def main(argv=None):
     g.add_argument("--run", default="last",
                    help="log tables: last (default), all, or a table index")
     common(g)
+    _particles_args(sub)
     a = ap.parse_args(argv)
     try:
         if a.cmd == "friction":
             out = friction_plot(a.files, a.output, labels=a.label, size=a.size, dpi=a.dpi,
                                 force_unit=a.force_unit, title=a.title, run=a.run,
                                 **{k: v for k, v in analysis._friction_kw(a).items()})
+        elif a.cmd == "particles":
+            from . import particles
+            out, info = particles.particles_plot(
+                a.dump, a.output or a.dump + ".png", color=a.color, frame=a.frame,
+                view=a.view, scale=a.scale, depth=a.depth, radii=a.radii, quat=a.quat,
+                cmap=a.cmap, crange=a.crange, clabel=a.clabel, size=a.size, dpi=a.dpi,
+                title=a.title)
+            print("frame at step %d: %d particles, radii x %.4g"
+                  % (info["step"], info["n"], info["scale"]))
         elif a.cmd == "gtensor":
             out = gtensor_plot(a.file, a.output, columns=a.columns, labels=a.label,
                                time=a.time, relative=a.relative, size=a.size, dpi=a.dpi,
@@ -252,7 +321,7 @@ def main(argv=None):
                               xlabel=a.xlabel or default_lab, ylabel=a.ylabel,
                               xscale=a.xscale, fit=not a.no_fit,
                               mark_zero=(a.cmd == "amplitude"), title=a.title, **kw)
-    except (analysis.AnalysisError, OSError, KeyError) as e:
+    except (analysis.AnalysisError, OSError, KeyError, _dump_error()) as e:
         print("asph-plot: error: %s" % e, file=sys.stderr)
         return 2
     print("wrote %s" % out)

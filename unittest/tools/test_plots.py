@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 TOOLS = os.path.normpath(os.path.join(HERE, "..", "..", "tools"))
@@ -113,3 +114,129 @@ def test_help():
     p = subprocess.run([PY, os.path.join(TOOLS, "asph-plot"), "--help"],
                        capture_output=True, text=True)
     assert p.returncode == 0 and "gtensor" in p.stdout and "amplitude" in p.stdout
+
+
+# ---- asph-plot particles: a dump's ellipsoids
+
+from asphtribo_tools import particles as PT  # noqa: E402
+
+# (type, position, radii along the body axes, quaternion X Y Z W, its rotation matrix)
+S2 = np.sqrt(0.5)
+KNOWN = [
+    (1, (0, 0, 0), (1.0, 2.0, 3.0), (0, 0, 0, 1), np.eye(3)),
+    (2, (5, 0, 0), (1.0, 2.0, 3.0), (0, 0, S2, S2), np.array([[0, -1, 0], [1, 0, 0], [0, 0, 1]])),
+    (1, (10, 0, 0), (1.0, 2.0, 3.0), (0, S2, 0, S2), np.array([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])),
+    (2, (15, 0, 0), (0.5, 0.5, 4.0), (0.5, 0.5, 0.5, 0.5),          # 120 deg about (1,1,1)
+     np.array([[0, 0, 1], [1, 0, 0], [0, 1, 0]])),
+]
+# their shadows seen along y (view xz): (larger, smaller semi-axis, angle of the larger)
+SHADOWS_XZ = [(3, 1, 90), (3, 2, 90), (3, 1, 0), (4, 0.5, 0)]
+
+
+def write_dump(path, rows=KNOWN, steps=(0, 100, 200), cols="c_e"):
+    names = " ".join("%s[%d]" % (cols, k) for k in range(24, 31))
+    with open(path, "w") as f:
+        for step in steps:
+            f.write("ITEM: TIMESTEP\n%d\nITEM: NUMBER OF ATOMS\n%d\n"
+                    "ITEM: BOX BOUNDS pp pp ff\n-5 20\n-5 5\n-5 5\n"
+                    "ITEM: ATOMS id type x y z vx %s\n" % (step, len(rows), names))
+            for i, (t, x, r, q, _) in enumerate(rows):
+                f.write("%d %d %g %g %g %g %s\n" % (i + 1, t, *x, 0.01 * step + i,
+                                                   " ".join("%.17g" % v for v in r + q)))
+
+
+def test_particles_parse_known_radii_and_orientations(tmp_path):
+    """The dump's radii and quaternions become the known rotations (columns = body axes
+    in the lab), and the shadows have the analytic semi-axes and angles; frames are
+    picked by index (catches (w, x, y, z) order, a transposed rotation, diameters for
+    radii, the first frame for the last)."""
+    dump = str(tmp_path / "d.dump")
+    write_dump(dump)
+    fr = PT.read_dump(dump)
+    assert fr["step"] == 200 and fr["natoms"] == 4 and PT.read_dump(dump, 0)["step"] == 0
+    assert PT.read_dump(dump, -2)["step"] == 100
+    pos, r, R = PT.ellipsoids(fr)
+    for k, (_, x, rad, _, rot) in enumerate(KNOWN):
+        np.testing.assert_allclose(pos[k], x)
+        np.testing.assert_allclose(r[k], rad)
+        np.testing.assert_allclose(R[k], rot, atol=1e-15)
+    semi, angle = PT.shadows(r, R, "xz")
+    for k, (a, b, ang) in enumerate(SHADOWS_XZ):
+        np.testing.assert_allclose(semi[k], (a, b), atol=1e-12)
+        assert abs(np.sin(np.radians(angle[k] - ang))) < 1e-12, (k, angle[k])
+    # LAMMPS' own ellipsoid columns are diameters: halved
+    assert PT.find_shape_columns(["shapex", "shapey", "shapez", "quati", "quatj", "quatk",
+                                  "quatw"])[2] == 0.5
+    with pytest.raises(PT.DumpError, match="frame 3 asked, the file has 3"):
+        PT.read_dump(dump, 3)
+
+
+def test_particles_cli_png_and_errors(tmp_path):
+    dump = str(tmp_path / "d.dump")
+    write_dump(dump)
+    png = str(tmp_path / "sub" / "p.png")
+    p = subprocess.run([PY, os.path.join(TOOLS, "asph-plot"), "particles", dump, "-o", png,
+                        "--scale", "1"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "frame at step 200: 4 particles, radii x 1" in p.stdout
+    check_png(png, (800, 400))
+    # colour by a continuous column, another frame and view: a PNG as well
+    p = subprocess.run([PY, os.path.join(TOOLS, "asph-plot"), "particles", dump, "-o",
+                        str(tmp_path / "v.png"), "--color", "vx", "--frame", "0",
+                        "--view", "xy"], capture_output=True, text=True)
+    assert p.returncode == 0 and "step 0" in p.stdout, p.stderr
+    assert os.path.getsize(str(tmp_path / "v.png")) > 5000
+    (tmp_path / "plain.dump").write_text(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n"
+        "0 1\nITEM: ATOMS id type x y z\n1 1 0 0 0\n")
+    for args, msg in ((["--frame", "7"], "frame 7 asked"), (["--color", "c_x[2]"], "not a column"),
+                      (["--scale", "0"], "'auto' or a number > 0")):
+        p = subprocess.run([PY, os.path.join(TOOLS, "asph-plot"), "particles", dump, *args],
+                           capture_output=True, text=True)
+        assert p.returncode == 2 and msg in p.stderr and "Traceback" not in p.stderr, p.stderr
+    p = subprocess.run([PY, os.path.join(TOOLS, "asph-plot"), "particles",
+                        str(tmp_path / "plain.dump")], capture_output=True, text=True)
+    assert p.returncode == 2 and "no ellipsoid columns" in p.stderr, p.stderr
+
+
+LMP_ASPH = os.environ.get("ASPHTRIBO_LMP_ASPH", "")
+LMP_ASPH = os.path.abspath(LMP_ASPH) if LMP_ASPH else ""
+
+
+@pytest.mark.skipif(not LMP_ASPH or not os.path.exists(LMP_ASPH),
+                    reason="ASPHTRIBO_LMP_ASPH (lmp_asph) not available")
+def test_particles_of_a_lammps_dump_rebuild_G(tmp_path):
+    """A LAMMPS dump of compute asph/atom (asph_shape with angles, scale 0.05): the
+    ellipsoids read by asph-plot give back the dumped G, R diag(0.05/r) R^T = G to
+    round-off, and the picture is drawn."""
+    g9 = " ".join("c_a[%d]" % k for k in range(1, 10))
+    ell = " ".join("c_a[%d]" % k for k in range(24, 31))
+    script = f"""units micro
+atom_style asph
+lattice sc 1.0
+region b block 0 3 0 3 0 2
+create_box 1 b
+create_atoms 1 box
+mass 1 1.0
+asph_shape all 0.2 0.1 0.05 30 -20 75
+compute a all asph/atom scale 0.05
+dump d all custom 1 {tmp_path}/shape.dump id type x y z {g9} {ell}
+dump_modify d format float %.17g
+run 0
+"""
+    (tmp_path / "in.shape").write_text(script)
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_"))}
+    p = subprocess.run([LMP_ASPH, "-in", "in.shape", "-log", "none"], cwd=str(tmp_path),
+                       capture_output=True, text=True, env=env, timeout=120)
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    fr = PT.read_dump(str(tmp_path / "shape.dump"))
+    pos, r, R = PT.ellipsoids(fr)
+    assert len(pos) == 18
+    G = fr["data"][:, [fr["columns"].index("c_a[%d]" % k) for k in range(1, 10)]]
+    for k in range(len(pos)):
+        back = R[k] @ np.diag(0.05 / r[k]) @ R[k].T
+        np.testing.assert_allclose(back, G[k].reshape(3, 3), atol=1e-14)
+    np.testing.assert_allclose(np.sort(r, axis=1), np.broadcast_to([0.25, 0.5, 1.0], (18, 3)),
+                               rtol=1e-13)
+    out, info = PT.particles_plot(str(tmp_path / "shape.dump"), str(tmp_path / "shape.png"))
+    assert info["n"] == 18 and os.path.getsize(out) > 5000
