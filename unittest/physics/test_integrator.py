@@ -5,6 +5,7 @@ with keyword cfl (update->dt and the simulated time bookkeeping)."""
 import re
 
 import numpy as np
+import pytest
 
 from asph_testutil import free_block, new_lammps, run_lmp
 
@@ -12,9 +13,9 @@ MASS = 1.061
 FIX = "int"
 
 
-def block(dt, fixargs="", n=6, g=0.8, shear=100.0, u0=10.0, seed=1, log=None):
+def block(dt, fixargs="", n=6, g=0.8, shear=100.0, u0=10.0, seed=1, log=None, prec="double"):
     lmp = new_lammps() if log is None else new_lammps("-log", log)
-    lmp.commands_string(f"""{free_block(n, MASS)}pair_style asph shear {shear}
+    lmp.commands_string(f"""{free_block(n, MASS)}pair_style asph shear {shear} precision {prec}
 pair_coeff 1 1 {3.5 / g}
 fix {FIX} all asph {fixargs}
 timestep {dt}
@@ -29,8 +30,8 @@ timestep {dt}
     return lmp
 
 
-def final_state(dt, T=0.4):
-    lmp = block(dt)
+def final_state(dt, T=0.4, prec="double"):
+    lmp = block(dt, prec=prec)
     lmp.command(f"run {int(round(T / dt))}")
     out = {f: np.array(lmp.gather_atoms(f, 1, c)) for f, c in
            [("x", 3), ("v", 3), ("rho", 1), ("esph", 1), ("smd_stress", 6), ("smd_data_9", 9)]}
@@ -41,8 +42,10 @@ def final_state(dt, T=0.4):
 # Catches: a scheme of first order in rho, u, S or G, such as half-kicking them
 # and taking the rates at the half-kicked values (LAMMPS' fix sph does this for
 # rho and e): the differences between dt, dt/2 and dt/4 then shrink by 2, not 4.
-def test_second_order_in_every_field():
-    s = [final_state(dt) for dt in (0.02, 0.01, 0.005)]
+# (in both precisions: the bounds hold for mixed too, doc/pair_asph.md)
+@pytest.mark.parametrize("prec", ["double", "mixed"])
+def test_second_order_in_every_field(prec):
+    s = [final_state(dt, prec=prec) for dt in (0.02, 0.01, 0.005)]
     for f in s[0]:
         d1 = np.abs(s[0][f] - s[1][f]).max()
         d2 = np.abs(s[1][f] - s[2][f]).max()
@@ -139,11 +142,12 @@ def state(lmp):
 # Catches: fix state that does not survive between runs (`run N pre no` must continue
 # bit for bit), and a run start that changes more than the documented re-evaluation
 # of the rates at the corrected state (vest = v), an O(dt^3) effect.
-def test_run_continuation():
+@pytest.mark.parametrize("prec", ["double", "mixed"])
+def test_run_continuation(prec):
     out = {}
     for name, runs in [("one", ["run 20"]), ("pre_no", ["run 10", "run 10 pre no post no"]),
                        ("split", ["run 10", "run 10"])]:
-        lmp = block(0.01)
+        lmp = block(0.01, prec=prec)
         for r in runs:
             lmp.command(r)
         out[name] = state(lmp)

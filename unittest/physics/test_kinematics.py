@@ -18,9 +18,13 @@ FIX = "int"
 KINEMATIC = "shear 0 alpha_Pi 0 beta_Pi 0"    # no force at all when u = 0 and S = 0
 
 
-def block(n, G0, cut, pair=KINEMATIC, dt=0.01, S0=None):
+# each test in both precisions; the bounds are those of double (doc/pair_asph.md)
+PREC = pytest.mark.parametrize("prec", ["double", "mixed"])
+
+
+def block(n, G0, cut, pair=KINEMATIC, dt=0.01, S0=None, prec="double"):
     lmp = new_lammps()
-    lmp.commands_string(f"""{free_block(n, MASS)}pair_style asph {pair}
+    lmp.commands_string(f"""{free_block(n, MASS)}pair_style asph {pair} precision {prec}
 pair_coeff 1 1 {cut}
 fix {FIX} all asph
 timestep {dt}
@@ -80,9 +84,10 @@ def rotation_z(t):
 
 # Catches: a transposed L (dv_b/dx_a), a wrong sign or a missing m_j/rho_j in eq. 5,
 # and the continuity sign of the print (eq. 1: drho/dt = +rho tr(A)).
-def test_affine_velocity_gradient_and_continuity():
+@PREC
+def test_affine_velocity_gradient_and_continuity(prec):
     n, g = 14, 0.8
-    lmp = block(n, g * np.eye(3), 3.5 / g)
+    lmp = block(n, g * np.eye(3), 3.5 / g, prec=prec)
     A = np.array([[0.1, 0.2, -0.05], [-0.3, 0.05, 0.1], [0.02, 0.2, -0.25]])
     x = by_id(lmp, "x")
     set_by_id(lmp, "v", (x - 6.5) @ A.T)
@@ -112,12 +117,13 @@ def test_affine_velocity_gradient_and_continuity():
 # the deformation (a rotated anisotropic G0, so that all of G is checked), and
 # rho(t) = rho0 / det F. (Under this pure stretch a missing Gamma changes G only at
 # second order in a t; the rotation test below catches that.)
-def test_uniform_compression_G():
+@PREC
+def test_uniform_compression_G(prec):
     n, a, T, dt = 14, -0.5, 0.1, 0.005
     Q = rotation_z(0.5) @ np.array([[1, 0, 0], [0, np.cos(0.4), -np.sin(0.4)],
                                     [0, np.sin(0.4), np.cos(0.4)]])
     G0 = Q @ np.diag([0.8, 0.75, 0.66]) @ Q.T
-    lmp = block(n, G0, 5.4, dt=dt)
+    lmp = block(n, G0, 5.4, dt=dt, prec=prec)
     x0 = by_id(lmp, "x")
     set_by_id(lmp, "v", a * (x0[:, 2] - 6.5), cols=2)
     lmp.command(f"run {int(round(T / dt))}")
@@ -143,12 +149,13 @@ def test_uniform_compression_G():
 # Gamma in eq. 4 (an anisotropic G would turn at half the rate: |G - G_exact| ~ 2e-2).
 # Straight-line motion v = w x (x - c): F = I + W t, so material lines turn by
 # theta = atan(w t) and S(t) = Rz(theta) S0 Rz(theta)^T exactly.
-def test_jaumann_rigid_rotation():
+@PREC
+def test_jaumann_rigid_rotation(prec):
     n, w, T, dt = 13, 1.0, 0.5, 0.01
     S0 = 1e-3 * np.array([[1.0, 0.3, 0.2], [0.3, -0.4, 0.1], [0.2, 0.1, -0.6]])
     Q = np.array([[1, 0, 0], [0, np.cos(0.3), -np.sin(0.3)], [0, np.sin(0.3), np.cos(0.3)]])
     G0 = Q @ np.diag([0.8, 0.7, 0.75]) @ Q.T     # anisotropic: G must turn with the body
-    lmp = block(n, G0, 5.6, dt=dt, S0=S0)
+    lmp = block(n, G0, 5.6, dt=dt, S0=S0, prec=prec)
     x0 = by_id(lmp, "x")
     r = x0 - 6.0
     set_by_id(lmp, "v", w * np.stack([-r[:, 1], r[:, 0], 0 * r[:, 2]], axis=1))

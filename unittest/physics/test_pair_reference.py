@@ -105,7 +105,7 @@ def cluster(seed=3, n=7, lo=0.5, hi=1.0):
                 u=rng.uniform(1, 5, n), G=np.array(G), S=S)
 
 
-def lammps_rates(c, newton, visc="dissipative"):
+def lammps_rates(c, newton, visc="dissipative", prec="double"):
     lmp = new_lammps()
     lmp.commands_string(f"""units micro
 atom_style asph
@@ -117,7 +117,7 @@ region box block -1 4 -1 4 -1 4
 create_box 2 box
 mass 1 {MASSES[1]}
 mass 2 {MASSES[2]}
-pair_style asph alpha_W {ALPHA_W} h_cr {H_CR} alpha_Pi {ALPHA_PI} beta_Pi {BETA_PI} eps {EPS} shear {SHEAR} visc {visc}
+pair_style asph alpha_W {ALPHA_W} h_cr {H_CR} alpha_Pi {ALPHA_PI} beta_Pi {BETA_PI} eps {EPS} shear {SHEAR} visc {visc} precision {prec}
 pair_coeff * * 12.0
 fix int all asph
 timestep 1e-8
@@ -144,9 +144,16 @@ timestep 1e-8
     return out
 
 
+# the rates' bound per precision: double's round-off, and float's per pair in mixed
+# (measured: at most 3.3e-7; doc/pair_asph.md, Precision); dS and dG are differences
+# over a step of 1e-8, whose own error is 1e-7 or less
+RTOL = {"double": 1e-12, "mixed": 1e-6}
+
+
+@pytest.mark.parametrize("prec", ["double", "mixed"])
 @pytest.mark.parametrize("newton,visc", [("on", "dissipative"), ("off", "dissipative"),
                                          ("on", "paper"), ("off", "paper")])
-def test_rates_match_model_equations(newton, visc):
+def test_rates_match_model_equations(newton, visc, prec):
     c = cluster(lo=0.2)    # anisotropic enough for the two viscosity forms to differ
     m = np.array([MASSES[t] for t in c["types"]])
     f, drho, du, L, dS, dG, qvisc = reference(c["x"], c["v"], m, c["rho"], c["u"], c["G"],
@@ -157,11 +164,12 @@ def test_rates_match_model_equations(newton, visc):
     other = reference(c["x"], c["v"], m, c["rho"], c["u"], c["G"], c["S"],
                       "paper" if visc != "paper" else "dissipative")
     assert np.abs(other[2] - du).max() > 1e-6 * np.abs(du).max()
-    got = lammps_rates(c, newton, visc)
+    got = lammps_rates(c, newton, visc, prec)
     S6 = np.stack([dS[:, 0, 0], dS[:, 1, 1], dS[:, 2, 2], dS[:, 0, 1], dS[:, 0, 2],
                    dS[:, 1, 2]], axis=1)
-    for name, ref, tol in [("f", f, 1e-12), ("drho", drho, 1e-12), ("du", du, 1e-12),
-                           ("L", L.reshape(-1, 9), 1e-12), ("dS", S6, 1e-6),
+    tol = RTOL[prec]
+    for name, ref, tol in [("f", f, tol), ("drho", drho, tol), ("du", du, tol),
+                           ("L", L.reshape(-1, 9), tol), ("dS", S6, 1e-6),
                            ("dG", dG.reshape(-1, 9), 1e-6)]:
         err = np.abs(got[name] - ref).max() / np.abs(ref).max()
         print(f"{name}: relative error {err:.3g}")

@@ -4,6 +4,7 @@ with w = c_s k, c_s = sqrt(mu_s / rho), the transverse speed of linear elasticit
 No pressure (u = 0), so only the shear modulus acts."""
 
 import numpy as np
+import pytest
 
 from asph_testutil import new_lammps
 
@@ -67,11 +68,12 @@ thermo 0
 # shear one belongs (c_L = sqrt(4/3) c_s, 15 % off). The wide kernel (radius 4.3 um
 # here) smooths the wave: the speed is low by an error that falls like k^2, so the
 # test takes two wavelengths and checks that too.
-def test_shear_wave_speed():
+@pytest.mark.parametrize("prec", ["double", "mixed"])
+def test_shear_wave_speed(prec):
     c_s = np.sqrt(SHEAR / MASS)
     errs = []
     for nx in (16, 32):
-        t0, k = quarter_period(nx)
+        t0, k = quarter_period(nx, prec)
         c = np.pi / (2 * t0 * k)
         errs.append(c / c_s - 1)
         print(f"shear wave, wavelength {nx} um: c = {c:.5g}, c_s = sqrt(mu/rho) = "
