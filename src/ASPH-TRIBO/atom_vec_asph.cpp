@@ -12,6 +12,9 @@
 
 using namespace LAMMPS_NS;
 
+static_assert(asphtribo::layout::NG == 9 && asphtribo::layout::NS == 6,
+              "atom_vec_asph.h: the carrier arrays' sizes");
+
 /* ---------------------------------------------------------------------- */
 
 AtomVecASPH::AtomVecASPH(LAMMPS *lmp) : AtomVec(lmp)

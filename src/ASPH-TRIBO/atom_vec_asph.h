@@ -19,9 +19,14 @@
 #ifndef LMP_ATOM_VEC_ASPH_H
 #define LMP_ATOM_VEC_ASPH_H
 
-#include "asph_compat.h"
-#include "asph_layout.h"
 #include "atom_vec.h"
+
+#include <string>
+
+// ASPHTRIBO_LAMMPS_VERSION (YYYYMMDD) is set by the build (asph_compat.h says more)
+#ifndef ASPHTRIBO_LAMMPS_VERSION
+#error "ASPHTRIBO_LAMMPS_VERSION (LAMMPS' version as YYYYMMDD) must be defined by the build"
+#endif
 
 namespace LAMMPS_NS {
 
@@ -36,10 +41,12 @@ class AtomVecASPH : public AtomVec {
   void create_atom_post(int) override;
   void data_atom_post(int) override;
   void pack_data_pre(int) override;
-#if ASPHTRIBO_LAMMPS_2022
+#if ASPHTRIBO_LAMMPS_VERSION >= 20220623
   void write_data(FILE *, int, double **) override;
+  int property_atom(const std::string &) override;
+#else
+  int property_atom(char *) override;
 #endif
-  int property_atom(asphtribo::compat::PropertyName) override;
   void pack_property_atom(int, double *, int, int) override;
 
  private:
@@ -50,7 +57,8 @@ class AtomVecASPH : public AtomVec {
   // (see doc/atom_style_asph.md); column k of G/S <-> carrier[k], or null
   bool find_carrier(double *g[], double *s[]);
   bool have_carrier = false;
-  double *carrier_g[asphtribo::layout::NG], *carrier_s[asphtribo::layout::NS];
+  static constexpr int NG = 9, NS = 6;    // columns of G and S (asph_layout.h)
+  double *carrier_g[NG], *carrier_s[NS];
 };
 
 }    // namespace LAMMPS_NS

@@ -11,6 +11,7 @@
 
 #include "fix_tribo_contact.h"
 
+#include "asph_args.h"
 #include "asph_compat.h"
 #include "tribo_math.h"
 
@@ -48,21 +49,16 @@ FixTriboContact::FixTriboContact(LAMMPS *lmp, int narg, char **arg) :
   if (group->find(group2) < 0)
     error->all(FLERR, "fix tribo/contact: group2 '{}' does not exist", group2);
 
-  auto number = [&](const char *what, const char *text) {
-    double x;
-    if (!tmath::to_number(text, x))
-      error->all(FLERR, "fix tribo/contact: {} = '{}' is not a finite number", what, text);
-    return x;
-  };
+  using asphtribo::args::finite_numeric;
   const char *kname[3] = {"Kx", "Ky", "Kz"};
   for (int a = 0; a < 3; ++a) {
-    kc[a] = number(kname[a], arg[4 + a]);
+    kc[a] = finite_numeric(FLERR, lmp, std::string("fix tribo/contact: ") + kname[a], arg[4 + a]);
     if (kc[a] < 0.0)
       error->all(FLERR, "fix tribo/contact: {} = {} must be >= 0", kname[a], arg[4 + a]);
   }
   if (kc[0] == 0.0 && kc[1] == 0.0 && kc[2] == 0.0)
     error->all(FLERR, "fix tribo/contact: Kx, Ky, Kz are all 0 (no contact force)");
-  rcut = number("rcut", arg[7]);
+  rcut = finite_numeric(FLERR, lmp, "fix tribo/contact: rcut", arg[7]);
   if (!(rcut > 0.0)) error->all(FLERR, "fix tribo/contact: rcut = {} must be > 0", arg[7]);
 
   scalar_flag = 1;    // contact energy

@@ -12,6 +12,7 @@
 
 #include "fix_tribo_damp.h"
 
+#include "asph_args.h"
 #include "tribo_math.h"
 
 #include "atom.h"
@@ -22,6 +23,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -37,17 +39,12 @@ FixTriboDamp::FixTriboDamp(LAMMPS *lmp, int narg, char **arg) :
 {
   if (narg < 7) error->all(FLERR, "fix tribo/damp: too few arguments; usage: {}", USAGE);
 
-  auto number = [&](const char *what, const char *text) {
-    double x;
-    if (!tmath::to_number(text, x))
-      error->all(FLERR, "fix tribo/damp: {} = '{}' is not a finite number", what, text);
-    return x;
-  };
-  gamma = number("gamma", arg[3]);
+  using asphtribo::args::finite_numeric;
+  gamma = finite_numeric(FLERR, lmp, "fix tribo/damp: gamma", arg[3]);
   if (!(gamma > 0.0)) error->all(FLERR, "fix tribo/damp: gamma = {} must be > 0", arg[3]);
-  vref[0] = number("Vx", arg[4]);
-  vref[1] = number("Vy", arg[5]);
-  vref[2] = number("Vz", arg[6]);
+  const char *vname[3] = {"Vx", "Vy", "Vz"};
+  for (int a = 0; a < 3; ++a)
+    vref[a] = finite_numeric(FLERR, lmp, std::string("fix tribo/damp: ") + vname[a], arg[4 + a]);
 
   for (int iarg = 7; iarg < narg; iarg += 2) {
     if (strcmp(arg[iarg], "integrate") != 0)

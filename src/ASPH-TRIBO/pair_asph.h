@@ -16,7 +16,7 @@ PairStyle(asph,PairASPH);
 #ifndef LMP_PAIR_ASPH_H
 #define LMP_PAIR_ASPH_H
 
-#include "asph_pair_math.h"
+#include "asph_params.h"
 #include "pair.h"
 
 #include <string>

@@ -8,7 +8,6 @@
 #define ASPHTRIBO_TRIBO_MATH_H
 
 #include <cmath>
-#include <cstdlib>
 
 namespace asphtribo {
 namespace tribo {
@@ -78,15 +77,6 @@ namespace tribo {
   inline double friction_coefficient(double f_fri, double f_nor)
   {
     return f_nor != 0.0 ? f_fri / f_nor : 0.0;
-  }
-
-  // An argument's text as a number: true only for a complete, finite number
-  inline bool to_number(const char *text, double &x)
-  {
-    if (!text || !*text) return false;
-    char *end = nullptr;
-    x = std::strtod(text, &end);
-    return *end == '\0' && std::isfinite(x);
   }
 
 }    // namespace tribo

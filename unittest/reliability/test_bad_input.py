@@ -32,6 +32,7 @@ from physics.test_errors import CASES as PHYSICS_CASES, GOOD, PAIR, SHAPE
 from physics.test_errors import base as pbase
 from tribo.test_errors import CASES as TRIBO_CASES
 from tribo.test_errors import base as tbase
+from tribo.test_errors import not_a_number
 
 POT = os.path.join(os.environ.get("ASPHTRIBO_SOURCE", ""), "potentials", "SiO2_alpha.asph")
 CRASH = ("Segmentation", "Aborted", "terminate called", "core dumped", "Floating point exception",
@@ -242,23 +243,23 @@ CASES = [
     ("spring: no such group", TB + "fix s nogroup tribo/spring 104 0",
      r"Could not find fix group ID", {}),
     ("spring: K nan", TB + "fix s top tribo/spring nan 0",
-     r"fix tribo/spring: K = 'nan' is not a finite number", {}),
+     not_a_number("nan", "tribo/spring"), {}),
     ("spring: components no value", TB + "fix s top tribo/spring 104 0 components",
      r"fix tribo/spring: keyword components needs a value", {}),
     ("spring: load text", TB + "fix s top tribo/spring 104 0 load heavy",
-     r"fix tribo/spring: load = 'heavy' is not a finite number", {}),
+     not_a_number("heavy", "tribo/spring"), {}),
     ("damp: Vy text", TB + "fix d top tribo/damp 1 0 y 0",
-     r"fix tribo/damp: Vy = 'y' is not a finite number", {}),
+     not_a_number("y", "tribo/damp"), {}),
     ("damp: gamma inf", TB + "fix d top tribo/damp inf 0 0 0",
-     r"fix tribo/damp: gamma = 'inf' is not a finite number", {}),
+     not_a_number("inf", "tribo/damp"), {}),
     ("damp: extra positional", TB + "fix d top tribo/damp 1 0 0 0 5",
      r"fix tribo/damp: unknown keyword '5'", {}),
     ("contact: Kz text", TB + "fix c top tribo/contact sub 1 1 z 1",
-     r"fix tribo/contact: Kz = 'z' is not a finite number", {}),
+     not_a_number("z", "tribo/contact"), {}),
     ("contact: Kx inf", TB + "fix c top tribo/contact sub inf 1 1 1",
-     r"fix tribo/contact: Kx = 'inf' is not a finite number", {}),
+     not_a_number("inf", "tribo/contact"), {}),
     ("contact: rcut inf", TB + "fix c top tribo/contact sub 1 1 1 inf",
-     r"fix tribo/contact: rcut = 'inf' is not a finite number", {}),
+     not_a_number("inf", "tribo/contact"), {}),
     ("contact: extra argument", TB + "fix c top tribo/contact sub 1 1 1 1 2",
      r"fix tribo/contact: expected 5 arguments after the style, got 6", {}),
     ("friction: extra argument", TB + "fix s top tribo/spring 1 0\n"

@@ -7,9 +7,25 @@ Catches: a bad value accepted silently (a default used instead, NaN later, a
 division by an empty group's size), a crash instead of a message, and messages
 that do not say what is wrong."""
 
+import re
+
 import pytest
 
 from asph_testutil import expect_error
+
+
+def not_a_number(text, style):
+    """LAMMPS' own message (utils::numeric) for an argument of fix `style` that is not a
+    number; the source file in the message names the fix"""
+    return (rf"Expected floating point parameter instead of '{re.escape(text)}' in input script "
+            rf"or data file.*fix_{style.replace('/', '_')}\.cpp")
+
+
+def not_finite(what, text, style):
+    """a number too large for a double: LAMMPS 2021 reads it as inf (the fix's message),
+    LAMMPS 2022+ refuses it in utils::numeric"""
+    return (rf"fix {style}: {what} = '{re.escape(text)}' is not a finite number|Floating point "
+            rf"number {re.escape(text)} in input script or data file is (out of range|invalid)")
 
 
 def base(style="asph"):
@@ -44,21 +60,21 @@ CASES = [
     ("spring: too few", base() + "fix s top tribo/spring 104",
      r"fix tribo/spring: too few arguments; usage: fix ID group tribo/spring K V"),
     ("spring: K text", base() + "fix s top tribo/spring abc 0",
-     r"fix tribo/spring: K = 'abc' is not a finite number"),
+     not_a_number("abc", "tribo/spring")),
     ("spring: K < 0", base() + "fix s top tribo/spring -1 0",
      r"fix tribo/spring: K = -1 must be > 0"),
     ("spring: K = 0", base() + "fix s top tribo/spring 0 0",
      r"fix tribo/spring: K = 0 must be > 0"),
     ("spring: K inf", base() + "fix s top tribo/spring 1e400 0",
-     r"fix tribo/spring: K = '1e400' is not a finite number"),
+     not_finite("K", "1e400", "tribo/spring")),
     ("spring: V text", base() + "fix s top tribo/spring 104 fast",
-     r"fix tribo/spring: V = 'fast' is not a finite number"),
+     not_a_number("fast", "tribo/spring")),
     ("spring: unknown keyword", base() + "fix s top tribo/spring 104 0 push 1",
      r"fix tribo/spring: unknown keyword 'push' \(known: components load\)"),
     ("spring: load no value", base() + "fix s top tribo/spring 104 0 load",
      r"fix tribo/spring: keyword load needs a value"),
     ("spring: load nan", base() + "fix s top tribo/spring 104 0 load nan",
-     r"fix tribo/spring: load = 'nan' is not a finite number"),
+     not_a_number("nan", "tribo/spring")),
     ("spring: components", base() + "fix s top tribo/spring 104 0 components xx",
      r"fix tribo/spring: components = 'xx' must be one of xyz xy xz yz x y z"),
     ("spring: atom style", base("atomic") + "fix s top tribo/spring 104 0",
@@ -74,15 +90,15 @@ CASES = [
     ("damp: too few", base() + "fix d top tribo/damp 1000 0 0",
      r"fix tribo/damp: too few arguments; usage: fix ID group tribo/damp gamma Vx Vy Vz"),
     ("damp: gamma text", base() + "fix d top tribo/damp g 0 0 0",
-     r"fix tribo/damp: gamma = 'g' is not a finite number"),
+     not_a_number("g", "tribo/damp")),
     ("damp: gamma < 0", base() + "fix d top tribo/damp -5 0 0 0",
      r"fix tribo/damp: gamma = -5 must be > 0"),
     ("damp: gamma = 0", base() + "fix d top tribo/damp 0 0 0 0",
      r"fix tribo/damp: gamma = 0 must be > 0"),
     ("damp: Vz text", base() + "fix d top tribo/damp 1000 50 0 up",
-     r"fix tribo/damp: Vz = 'up' is not a finite number"),
+     not_a_number("up", "tribo/damp")),
     ("damp: Vx inf", base() + "fix d top tribo/damp 1000 inf 0 0",
-     r"fix tribo/damp: Vx = 'inf' is not a finite number"),
+     not_a_number("inf", "tribo/damp")),
     ("damp: unknown keyword", base() + "fix d top tribo/damp 1000 0 0 0 mode exact",
      r"fix tribo/damp: unknown keyword 'mode' \(known: integrate\)"),
     ("damp: integrate no value", base() + "fix d top tribo/damp 1000 0 0 0 integrate",
@@ -105,7 +121,7 @@ CASES = [
     ("contact: Ky < 0", base() + "fix c top tribo/contact sub 1 -2 1 1",
      r"fix tribo/contact: Ky = -2 must be >= 0"),
     ("contact: Kx text", base() + "fix c top tribo/contact sub stiff 1 1 1",
-     r"fix tribo/contact: Kx = 'stiff' is not a finite number"),
+     not_a_number("stiff", "tribo/contact")),
     ("contact: K all 0", base() + "fix c top tribo/contact sub 0 0 0 1",
      r"fix tribo/contact: Kx, Ky, Kz are all 0"),
     ("contact: rcut = 0", base() + "fix c top tribo/contact sub 1 1 1 0",
@@ -113,7 +129,7 @@ CASES = [
     ("contact: rcut < 0", base() + "fix c top tribo/contact sub 1 1 1 -1",
      r"fix tribo/contact: rcut = -1 must be > 0"),
     ("contact: rcut text", base() + "fix c top tribo/contact sub 1 1 1 far",
-     r"fix tribo/contact: rcut = 'far' is not a finite number"),
+     not_a_number("far", "tribo/contact")),
     ("contact: group empty", base() + "fix c none tribo/contact sub 1 1 1 1\nrun 0",
      r"fix tribo/contact: group none has no atoms"),
     ("contact: group2 empty", base() + "fix c top tribo/contact none 1 1 1 1\nrun 0",
