@@ -12,13 +12,23 @@
 #include "modify.h"
 #include "update.h"
 
-#include <cstring>
 
 using namespace LAMMPS_NS;
 
 static constexpr const char *USAGE = "compute ID group tribo/energy fix-ID ...";
-static const char *const KNOWN[] = {"tribo/spring", "tribo/contact", "tribo/damp", "asph",
-                                    "addforce"};
+
+namespace {
+// the vector's elements (0-based) and the extract() names of the fixes' inputs to them
+enum { W_IN, E_DAMP, Q_OUT, KE, U, U_SPR, U_CON, U_LOAD, Q_VISC, E_BAL };
+struct NamedInput {
+  const char *name;
+  int element;
+};
+constexpr NamedInput INPUTS[] = {{"work_in", W_IN},         {"energy_removed", E_DAMP},
+                                 {"heat_out", Q_OUT},       {"energy_spring", U_SPR},
+                                 {"energy_contact", U_CON}, {"energy_load", U_LOAD},
+                                 {"heat_visc", Q_VISC}};
+}    // namespace
 
 /* ---------------------------------------------------------------------- */
 
@@ -47,21 +57,36 @@ ComputeTriboEnergy::~ComputeTriboEnergy()
 }
 
 /* ----------------------------------------------------------------------
-   every fix must exist and be of a style the balance knows
+   every fix must exist and give the balance something: named inputs, or a
+   potential energy
 ------------------------------------------------------------------------- */
 
 void ComputeTriboEnergy::find_fixes()
 {
   fixes.clear();
-  for (const auto &id : fix_ids) {
+  inputs.assign(fix_ids.size() * NVALUES, nullptr);
+  external.assign(fix_ids.size(), 0);
+  for (size_t f = 0; f < fix_ids.size(); ++f) {
+    const std::string &id = fix_ids[f];
     const int ifix = modify->find_fix(id);
     if (ifix < 0) error->all(FLERR, "compute tribo/energy: fix ID '{}' does not exist", id);
     Fix *fix = modify->fix[ifix];
-    bool known = false;
-    for (const char *style : KNOWN) known = known || strcmp(fix->style, style) == 0;
-    if (!known)
-      error->all(FLERR, "compute tribo/energy: fix '{}' is fix {}; the balance knows fix "
-                 "tribo/spring, tribo/contact, tribo/damp, asph and addforce", id, fix->style);
+    bool any = false;
+    for (const NamedInput &in : INPUTS) {
+      int dim = -1;
+      const double *p = (const double *) fix->extract(in.name, dim);
+      if (p && dim == 0) {
+        inputs[f * NVALUES + in.element] = p;
+        any = true;
+      }
+    }
+    if (!any) {
+      if (!fix->energy_global_flag || !fix->scalar_flag)
+        error->all(FLERR, "compute tribo/energy: fix '{}' (fix {}) gives none of the balance's "
+                   "quantities (work_in energy_removed heat_out energy_spring energy_contact "
+                   "energy_load heat_visc) and has no potential energy", id, fix->style);
+      external[f] = 1;
+    }
     fixes.push_back(fix);
   }
 }
@@ -78,23 +103,21 @@ void ComputeTriboEnergy::compute_vector()
   invoked_vector = update->ntimestep;
   find_fixes();    // the fixes may have been replaced since the last run's init
 
+  // each fix's named inputs summed over the ranks, then added fix by fix in the order given
+  const size_t n = inputs.size();
+  std::vector<double> local(n, 0.0), total(n, 0.0);
+  for (size_t k = 0; k < n; ++k)
+    if (inputs[k]) local[k] = *inputs[k];
+  MPI_Allreduce(local.data(), total.data(), (int) n, MPI_DOUBLE, MPI_SUM, world);
   double *v = vector;
   for (int k = 0; k < NVALUES; ++k) v[k] = 0.0;
-  for (Fix *f : fixes) {
-    if (!strcmp(f->style, "tribo/spring")) {
-      v[0] += f->compute_vector(5);
-      v[5] += f->compute_scalar();
-      v[7] += f->compute_vector(6);
-    } else if (!strcmp(f->style, "tribo/contact")) {
-      v[6] += f->compute_scalar();
-    } else if (!strcmp(f->style, "tribo/damp")) {
-      v[1] += f->compute_scalar();
-    } else if (!strcmp(f->style, "asph")) {
-      v[2] += f->compute_vector(4);
-      v[8] += f->compute_vector(5);
-    } else {    // addforce: its scalar is the potential energy -x.F of the added force
-      v[7] += f->compute_scalar();
+  for (size_t f = 0; f < fixes.size(); ++f) {
+    if (external[f]) {    // e.g. fix addforce: its scalar is the potential energy -x.F
+      v[U_LOAD] += fixes[f]->compute_scalar();
+      continue;
     }
+    for (int k = 0; k < NVALUES; ++k)
+      if (inputs[f * NVALUES + k]) v[k] += total[f * NVALUES + k];
   }
 
   // kinetic and internal energy of the group
@@ -109,7 +132,7 @@ void ComputeTriboEnergy::compute_vector()
     if (u) e[1] += m * u[i];
   }
   MPI_Allreduce(e, all, 2, MPI_DOUBLE, MPI_SUM, world);
-  v[3] = all[0] * force->mvv2e;
-  v[4] = all[1] * force->mvv2e;
-  v[9] = v[3] + v[4] + v[5] + v[6] + v[7] + v[1] + v[2] - v[0];
+  v[KE] = all[0] * force->mvv2e;
+  v[U] = all[1] * force->mvv2e;
+  v[E_BAL] = v[KE] + v[U] + v[U_SPR] + v[U_CON] + v[U_LOAD] + v[E_DAMP] + v[Q_OUT] - v[W_IN];
 }

@@ -4,17 +4,22 @@
 
    compute ID group tribo/energy fix-ID ...
 
-   The fixes may be tribo/spring, tribo/contact, tribo/damp, asph and addforce;
-   each contributes what its style has. Global vector (energy units):
-     1 W_in    work of the spring anchors (cumulative)
-     2 E_damp  energy removed by the damping fixes (cumulative)
-     3 Q_out   energy the pair gave to atoms fix asph does not integrate (cumulative)
+   Each fix contributes the quantities it names through Fix::extract() (this
+   rank's share, dim 0; the names are in the table below and on the fixes' doc
+   pages); a fix that names none but has a potential energy (LAMMPS'
+   energy_global_flag, e.g. fix addforce) adds its scalar to U_load. Global
+   vector (energy units), with the extract() name of each input:
+     1 W_in    work of the spring anchors (cumulative)              work_in
+     2 E_damp  energy removed by the damping fixes (cumulative)     energy_removed
+     3 Q_out   energy the pair gave to atoms fix asph does not      heat_out
+               integrate (cumulative)
      4 KE      kinetic energy of the group
      5 U       internal energy sum m u of the group
-     6 U_spr   spring energy
-     7 U_con   contact energy
-     8 U_load  potential energy of the load (tribo/spring load, fix addforce)
-     9 Q_visc  viscous heating, part of U (cumulative)
+     6 U_spr   spring energy                                        energy_spring
+     7 U_con   contact energy                                       energy_contact
+     8 U_load  potential energy of the load and other external      energy_load
+               potentials (fixes with a potential energy)
+     9 Q_visc  viscous heating, part of U (cumulative)              heat_visc
     10 E_bal   KE + U + U_spr + U_con + U_load + E_damp + Q_out - W_in:
                constant while the balance closes
 ------------------------------------------------------------------------- */
@@ -47,6 +52,10 @@ class ComputeTriboEnergy : public Compute {
  private:
   std::vector<std::string> fix_ids;
   std::vector<class Fix *> fixes;
+  // per fix: the address of each named input (null: not given), or the fix's scalar
+  // as a potential energy (external[f] = 1)
+  std::vector<const double *> inputs;    // fixes.size() x NVALUES
+  std::vector<int> external;
 
   void find_fixes();
 };

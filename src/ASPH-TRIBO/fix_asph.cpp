@@ -555,6 +555,15 @@ void FixASPH::restart(char *buf)
   qvisc = comm->me == 0 ? state[1] : 0.0;
 }
 
+// the energy balance's quantities by name (compute tribo/energy): this rank's share
+void *FixASPH::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "heat_out") == 0) return &qout;
+  if (strcmp(name, "heat_visc") == 0) return &qvisc;
+  return nullptr;
+}
+
 /* ----------------------------------------------------------------------
    per-atom storage: the rates of the step start (needed only inside a step,
    so atoms that migrate between initial and final integrate take them along)

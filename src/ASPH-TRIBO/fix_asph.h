@@ -36,6 +36,7 @@ class FixASPH : public Fix {
   double compute_vector(int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
+  void *extract(const char *, int &) override;
   void post_run() override;
 
   void grow_arrays(int) override;

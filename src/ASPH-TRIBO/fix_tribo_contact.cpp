@@ -27,6 +27,7 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstring>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -230,6 +231,13 @@ double FixTriboContact::compute_vector(int n)
 {
   reduce();
   return total[1 + n];
+}
+
+// the energy balance's quantity by name (compute tribo/energy): this rank's share
+void *FixTriboContact::extract(const char *name, int &dim)
+{
+  dim = 0;
+  return strcmp(name, "energy_contact") == 0 ? &local[0] : nullptr;
 }
 
 /* ---------------------------------------------------------------------- */

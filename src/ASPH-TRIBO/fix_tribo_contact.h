@@ -36,6 +36,7 @@ class FixTriboContact : public Fix {
   void post_force(int) override;
   double compute_scalar() override;
   double compute_vector(int) override;
+  void *extract(const char *, int &) override;
 
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;

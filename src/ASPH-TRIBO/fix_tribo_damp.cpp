@@ -195,3 +195,10 @@ void FixTriboDamp::restart(char *buf)
 {
   eremoved = comm->me == 0 ? ((double *) buf)[0] : 0.0;
 }
+
+// the energy balance's quantity by name (compute tribo/energy): this rank's share
+void *FixTriboDamp::extract(const char *name, int &dim)
+{
+  dim = 0;
+  return strcmp(name, "energy_removed") == 0 ? &eremoved : nullptr;
+}

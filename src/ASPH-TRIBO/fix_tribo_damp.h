@@ -35,6 +35,7 @@ class FixTriboDamp : public Fix {
   double compute_scalar() override;
   void write_restart(FILE *) override;
   void restart(char *) override;
+  void *extract(const char *, int &) override;
 
  private:
   double gamma;       // gamma_dis (1/time)

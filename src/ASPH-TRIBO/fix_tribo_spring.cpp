@@ -228,6 +228,20 @@ void FixTriboSpring::restart(char *buf)
                    id, t_slide);
 }
 
+/* ----------------------------------------------------------------------
+   the energy balance's quantities by name (compute tribo/energy): this rank's
+   share, the sum over the ranks is the total (dim 0)
+------------------------------------------------------------------------- */
+
+void *FixTriboSpring::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "work_in") == 0) return &work;
+  if (strcmp(name, "energy_spring") == 0) return &local[0];
+  if (strcmp(name, "energy_load") == 0) return &local[4];
+  return nullptr;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void FixTriboSpring::grow_arrays(int nmax)

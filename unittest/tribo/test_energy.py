@@ -250,7 +250,9 @@ def test_sliding_balance_same_on_2_ranks(sliding):
     ("", r"compute tribo/energy: no fix IDs"),
     ("nosuch", r"compute tribo/energy: fix ID 'nosuch' does not exist"),
     ("s s", r"compute tribo/energy: fix ID 's' is given twice"),
-    ("nv", r"compute tribo/energy: fix 'nv' is fix nve; the balance knows"),
+    ("nv", r"compute tribo/energy: fix 'nv' \(fix nve\) gives none of the balance's quantities "
+           r"\(work_in energy_removed heat_out energy_spring energy_contact energy_load "
+           r"heat_visc\) and has no potential energy"),
 ])
 def test_bad_arguments(args, pattern):
     expect_error(block_script(n=2, extra="""pair_style zero 1.0
@@ -258,3 +260,67 @@ pair_coeff * *
 fix nv all nve
 fix s all tribo/spring 1 0
 """) + f"compute en all tribo/energy {args}\n", pattern)
+
+
+# the names by which compute tribo/energy asks each fix (Fix::extract) and the fix that
+# answers each
+NAMED = {"work_in": "fix_tribo_spring", "energy_spring": "fix_tribo_spring",
+         "energy_load": "fix_tribo_spring", "energy_contact": "fix_tribo_contact",
+         "energy_removed": "fix_tribo_damp", "heat_out": "fix_asph", "heat_visc": "fix_asph"}
+
+
+def test_each_term_is_the_named_output_of_its_fix():
+    """Every input of the balance equals the output of its fix that the fix's doc page
+    names for it (a held ASPH block with springs, load, damping, contact, fix addforce
+    and fix spring/self, a LAMMPS fix with a potential energy, which goes to U_load).
+    Catches: a term read from the wrong fix or the wrong output."""
+    lmp = held_block(2e-3)
+    lmp.commands_string("""region rt block INF INF INF INF 2.5 INF units box
+group top region rt
+region rm block INF INF INF INF 0.5 1.5 units box
+group mid region rm
+fix s top tribo/spring 5 1.0 load 2
+fix d mob tribo/damp 0.3 0.2 0 0
+fix c mid tribo/contact base 1 1 1 1.2
+fix af top addforce 0 0 -0.5
+fix ss mid spring/self 3.0
+compute en6 all tribo/energy s d c int af ss
+run 30
+""")
+    e = energy(lmp, "en6")
+    G, V = LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
+    vec = lambda fid, k: lmp.extract_fix(fid, G, V, k)
+    sca = lambda fid: lmp.extract_fix(fid, G, 0)
+    expect = {"W_in": vec("s", 5), "U_spr": sca("s"), "U_load": vec("s", 6) + sca("af") + sca("ss"),
+              "U_con": sca("c"), "E_damp": sca("d"), "Q_out": vec("int", 4),
+              "Q_visc": vec("int", 5)}
+    lmp.close()
+    print({k: (e[k], v) for k, v in expect.items()})
+    for k, v in expect.items():
+        assert v != 0.0, k
+        assert e[k] == pytest.approx(v, rel=1e-14, abs=0.0), k
+
+
+def test_the_balance_reads_the_fixes_by_name_not_by_position():
+    """compute tribo/energy takes its inputs through Fix::extract() by name, so the
+    order of a fix's global vector does not enter: its source reads no fix's vector
+    or scalar by position (compute_vector) and compares no style names (strcmp); each
+    name it asks for is answered in the extract() of the fix that owns it and listed
+    on that fix's doc page and on the compute's. (The values themselves are checked in
+    test_each_term_is_the_named_output_of_its_fix.) This reads the source: the
+    package has no fix whose vector could be reordered at run time."""
+    src = os.path.join(SRC, "src", "ASPH-TRIBO")
+    code = open(os.path.join(src, "compute_tribo_energy.cpp")).read()
+    assert "compute_vector(" not in code.replace("void ComputeTriboEnergy::compute_vector(", "")
+    assert "strcmp" not in code
+    # fix->style once: in the error message that names the fix
+    assert code.count("->style") == 1 and 'potential energy", id, fix->style);' in code
+    assert "->extract(" in code
+    energy_doc = open(os.path.join(SRC, "doc", "compute_tribo_energy.md")).read()
+    for name, fix in NAMED.items():
+        assert f'{{"{name}", ' in code, name
+        fix_src = open(os.path.join(src, fix + ".cpp")).read()
+        body = fix_src[fix_src.index("::extract(const char *name, int &dim)"):]
+        assert f'"{name}"' in body[:body.index("\n}\n")], (name, fix)
+        assert f"`{name}`" in open(os.path.join(SRC, "doc", fix + ".md")).read(), (name, fix)
+        assert f"`{name}`" in energy_doc, name
