@@ -25,8 +25,7 @@ namespace params {
     double shear;       // shear modulus mu_s, eq. 14
     double eta_cut;     // kernel truncation |G r| < eta_cut
     int visc;           // VISC_DISSIPATIVE or VISC_PAPER (keyword visc)
-    int precision;      // PRECISION_DOUBLE or PRECISION_MIXED (keyword precision); in what
-                        // was padding, so that restart files of before it read as double
+    int precision;      // PRECISION_DOUBLE or PRECISION_MIXED (keyword precision)
   };
   enum { VISC_PAPER = 0, VISC_DISSIPATIVE = 1 };
   enum { PRECISION_DOUBLE = 0, PRECISION_MIXED = 1 };
@@ -34,7 +33,6 @@ namespace params {
   // defaults: the paper's values, eps of doc/model.md section 4; shear, eta_cut < 0: not set yet
   constexpr Params DEFAULTS = {0.1,  1.4,  2.0, 5.0, 0.01, -1.0, -1.0, VISC_DISSIPATIVE,
                                PRECISION_DOUBLE};
-  static_assert(sizeof(Params) == 7 * sizeof(double) + 8, "Params: the restart layout");
 
   // one settable parameter: name, member, lower bound (strict or not), and
   // whether a material file must give it

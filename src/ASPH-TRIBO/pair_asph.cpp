@@ -597,17 +597,79 @@ double PairASPH::init_one(int i, int j)
 
 /* ---------------------------------------------------------------------- */
 
+/* ----------------------------------------------------------------------
+   restart: the settings field by field, after a format tag. Format 2:
+     double -2; int n; n doubles, the keywords of pp::param_specs in order;
+     int m; m ints, visc and precision.
+   Format 1 (the files written before format 2; read only) is the Params struct as
+   raw bytes: the 7 doubles in the same order, then visc and an int that is precision
+   or, in files from before that keyword, padding. Its first double is alpha_W > 0,
+   so the negative tag tells the two apart.
+------------------------------------------------------------------------- */
+
+namespace {
+constexpr int SETTINGS_FORMAT = 2;
+constexpr int NSETTINGS_INT = 2;    // visc, precision
+}    // namespace
+
 void PairASPH::write_restart_settings(FILE *fp)
 {
-  fwrite(&par, sizeof(Params), 1, fp);
+  const double tag = -SETTINGS_FORMAT;
+  const int nreal = pp::NPARAM, nint = NSETTINGS_INT;
+  const int ints[NSETTINGS_INT] = {par.visc, par.precision};
+  fwrite(&tag, sizeof(double), 1, fp);
+  fwrite(&nreal, sizeof(int), 1, fp);
+  for (int k = 0; k < pp::NPARAM; ++k)
+    fwrite(&(par.*(pp::param_specs[k].member)), sizeof(double), 1, fp);
+  fwrite(&nint, sizeof(int), 1, fp);
+  fwrite(ints, sizeof(int), nint, fp);
 }
 
 void PairASPH::read_restart_settings(FILE *fp)
 {
-  if (comm->me == 0) utils::sfread(FLERR, &par, sizeof(Params), 1, fp, nullptr, error);
+  if (comm->me == 0) {
+    auto read = [&](void *buf, size_t size, size_t n) {
+      utils::sfread(FLERR, buf, size, n, fp, nullptr, error);
+    };
+    auto real = [&](int k) -> double & { return par.*(pp::param_specs[k].member); };
+    double first = 0.0;
+    read(&first, sizeof(double), 1);
+    if (first > 0.0) {    // format 1: raw struct, first = alpha_W
+      real(0) = first;
+      for (int k = 1; k < pp::NPARAM; ++k) read(&real(k), sizeof(double), 1);
+      int ints[NSETTINGS_INT];
+      read(ints, sizeof(int), NSETTINGS_INT);
+      par.visc = ints[0];
+      // padding (zeros, or whatever the compiler left) before the keyword: double
+      par.precision = ints[1] == pp::PRECISION_MIXED ? pp::PRECISION_MIXED : pp::PRECISION_DOUBLE;
+      utils::logmesg(lmp, "pair_style asph: settings read from a restart file of the earlier "
+                     "layout (format 1); write_restart writes format {}\n", SETTINGS_FORMAT);
+    } else {
+      int nreal = 0, nint = 0, ints[NSETTINGS_INT];
+      if (first != -SETTINGS_FORMAT)
+        error->one(FLERR, "pair_style asph: the restart file's settings have the format tag {} "
+                   "(this version reads -{} and the earlier raw layout)", first, SETTINGS_FORMAT);
+      read(&nreal, sizeof(int), 1);
+      if (nreal != pp::NPARAM)
+        error->one(FLERR, "pair_style asph: the restart file holds {} real settings, not {}",
+                   nreal, pp::NPARAM);
+      for (int k = 0; k < pp::NPARAM; ++k) read(&real(k), sizeof(double), 1);
+      read(&nint, sizeof(int), 1);
+      if (nint != NSETTINGS_INT)
+        error->one(FLERR, "pair_style asph: the restart file holds {} integer settings, not {}",
+                   nint, NSETTINGS_INT);
+      read(ints, sizeof(int), NSETTINGS_INT);
+      par.visc = ints[0];
+      par.precision = ints[1];
+    }
+    if (par.visc != pp::VISC_PAPER && par.visc != pp::VISC_DISSIPATIVE)
+      error->one(FLERR, "pair_style asph: the restart file's visc setting {} is not valid",
+                 par.visc);
+    if (par.precision != pp::PRECISION_DOUBLE && par.precision != pp::PRECISION_MIXED)
+      error->one(FLERR, "pair_style asph: the restart file's precision setting {} is not valid",
+                 par.precision);
+  }
   MPI_Bcast(&par, sizeof(Params), MPI_BYTE, 0, world);
-  // files written before the keyword hold padding there (zeros): double
-  if (par.precision != pp::PRECISION_MIXED) par.precision = pp::PRECISION_DOUBLE;
 }
 
 void PairASPH::write_restart(FILE *fp)

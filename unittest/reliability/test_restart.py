@@ -22,10 +22,13 @@ damping energy, pair settings, G and S), and fixes whose first step after a rest
 differs from the first step of a new run in the same process."""
 
 import json
+import os
+import re
 
 import numpy as np
+import pytest
 
-from asph_testutil import run_python
+from asph_testutil import LAMMPS_VERSION, run_python
 
 SYSTEM = """units micro
 atom_style asph
@@ -141,3 +144,83 @@ save("b.json")
     print("uninterrupted run vs run restarted at step N:", diff)
     assert diff["xu"] < 1e-6 and diff["rho"] < 1e-4
     assert abs(float(a["t"]) - float(c["t"])) < 1e-12
+
+
+# ---------------------------------------------------------------- the earlier settings layout
+
+FIXTURES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fixtures")
+OLD = os.path.join(FIXTURES, "pair_settings_raw_2021.rst")
+# the pair settings in fixtures/in.pair_settings_raw, which wrote the file, and the
+# default each takes when it is left out (shear has none)
+OLD_SETTINGS = {"alpha_W": ("0.12", None), "h_cr": ("1.5", None), "alpha_Pi": ("1.5", None),
+                "beta_Pi": ("3.0", None), "eps": ("0.02", None), "shear": ("123.5", "123.5"),
+                "eta_cut": ("3.1", None), "visc": ("paper", None), "precision": ("mixed", None)}
+OLD_COEFFS = "pair_coeff 1 1 3.5\npair_coeff 1 2 3.0\npair_coeff 2 2 2.5\n"
+# LAMMPS' own refusals of a restart file from another LAMMPS version
+FOREIGN_RESTART = r"Restart file incompatible with current version|Invalid flag in .*restart file"
+
+
+def test_reads_a_restart_file_of_the_earlier_settings_layout(tmp_path):
+    """fixtures/pair_settings_raw_2021.rst holds the pair settings as the raw struct that
+    write_restart wrote before the settings went field by field. Read now, each setting
+    survives: a 3-step run from it equals, bit for bit, the run from the same file with
+    the settings given again on a pair_style line, and differs from it when any single
+    setting is left at its default (so every one of the nine is read and used). The
+    file then written (the current layout) reads back to the same run.
+    Catches: a reader that takes the old bytes for another layout, a setting dropped or
+    shifted by one field, a writer whose file the reader does not take back."""
+    save = """ids = np.array(lmp.numpy.extract_atom("id")).argsort()
+out = {k: np.array(lmp.numpy.extract_atom(k))[ids].tolist()
+       for k in ("x", "v", "rho", "esph", "smd_stress")}
+"""
+
+    def script(pair_line, path=OLD):
+        return f"""import json
+import numpy as np
+lmp.commands_string('''read_restart {path}
+comm_modify vel yes
+{pair_line}
+fix int all asph
+timestep 0.002
+run 3 post no''')
+""" + save
+
+    def settings(skip=None):
+        words = [f"{k} {v}" for k, (v, d) in OLD_SETTINGS.items() if k != skip]
+        if skip is not None and OLD_SETTINGS[skip][1] is not None:
+            words.append(f"{skip} {OLD_SETTINGS[skip][1]}")
+        return "pair_style asph " + " ".join(words) + "\n" + OLD_COEFFS
+
+    cases = {"restart": "", "respecified": settings()}
+    cases.update({f"default {k}": settings(k) for k, (v, d) in OLD_SETTINGS.items() if d is None})
+    code = "import asphtribo\nresults = {}\n"
+    for name, line in cases.items():
+        code += ("lmp = asphtribo.lammps(cmdargs=['-log', 'none', '-screen', 'none', '-nocite'])\n"
+                 + script(line) + f"results[{name!r}] = out\n"
+                 + ("lmp.command('write_restart new.rst')\nlmp.command('run 3 post no')\n"
+                    + save + "results['continued'] = out\n" if name == "restart" else "")
+                 + "lmp.close()\n")
+    code += ("lmp = asphtribo.lammps(cmdargs=['-log', 'none', '-screen', 'none', '-nocite'])\n"
+             + script("", "new.rst") + "results['new file'] = out\nlmp.close()\n")
+    code += "json.dump(results, open('old.json', 'w'))\n"
+    p = run_python(code, cwd=str(tmp_path), timeout=300)
+    if p.returncode != 0 and LAMMPS_VERSION != 20210929 and re.search(FOREIGN_RESTART, p.out):
+        pytest.skip("the fixture is a LAMMPS 29 Sep 2021 restart file, which this LAMMPS "
+                    f"({LAMMPS_VERSION}) does not read")
+    assert p.returncode == 0, p.out[-3000:]
+    res = {k: {q: np.array(a) for q, a in v.items()} for k, v in
+           json.load(open(tmp_path / "old.json")).items()}
+    ref = res["restart"]
+    assert np.abs(ref["v"]).max() > 0 and np.abs(ref["smd_stress"]).max() > 0
+    for q in ref:
+        assert np.array_equal(res["respecified"][q], ref[q]), q
+    for name in cases:
+        if name.startswith("default"):
+            change = max(float(np.abs(res[name][q] - ref[q]).max()) for q in ref)
+            print(f"{name}: largest change {change:.3g}")
+            assert change > 0.0, f"{name}: the run does not depend on the setting"
+    # the file written after reading the old one, read again: 3 more steps equal those of
+    # the process that wrote it (a new run start in both; round-off of the atom order)
+    for q in ref:
+        d = np.abs(res["new file"][q] - res["continued"][q]).max()
+        assert d <= 1e-10 * np.abs(res["continued"][q]).max(), (q, d)
