@@ -19,6 +19,7 @@
 #include "force.h"
 #include "memory.h"
 #include "neighbor.h"
+#include "pair_hybrid.h"
 #include "potential_file_reader.h"
 #include "tokenizer.h"
 #include "update.h"
@@ -133,15 +134,26 @@ void PairASPH::grow_thread_buffers(int nth, size_t stride)
                                     "pair:asph:tbuf");
 }
 
-// the cluster-pair list from the current atoms (after LAMMPS re-neighboured)
+// the cluster-pair list from the current atoms (after LAMMPS re-neighboured), over the
+// type pairs this instance computes: those of its pair_coeff, less the ones that
+// neigh_modify exclude type removes and, under pair_style hybrid, the ones that a later
+// pair_coeff gave to other sub-styles only (or to none). Clusters hold one type each, so
+// a type pair left out here has no cluster pair, as LAMMPS' lists have no such pair.
 void PairASPH::build_clusters()
 {
   const int n = atom->ntypes;
   std::vector<int> flat((size_t) (n + 1) * (n + 1), 0);
   std::vector<int *> rows(n + 1);
   for (int i = 0; i <= n; ++i) rows[i] = flat.data() + (size_t) i * (n + 1);
+  auto *hybrid = force->pair == this ? nullptr : dynamic_cast<PairHybrid *>(force->pair);
+  char keyword[] = "asph";    // check_ijtype takes char * (2021) or const char * (2022+)
   for (int i = 1; i <= n; ++i)
-    for (int j = i; j <= n; ++j) rows[i][j] = rows[j][i] = setflag[i][j] ? 1 : 0;
+    for (int j = i; j <= n; ++j)
+      rows[i][j] = rows[j][i] = setflag[i][j] && (!hybrid || hybrid->check_ijtype(i, j, keyword));
+  for (int k = 0; k < neighbor->nex_type; ++k) {
+    const int a = neighbor->ex1_type[k], b = neighbor->ex2_type[k];
+    if (a >= 1 && a <= n && b >= 1 && b <= n) rows[a][b] = rows[b][a] = 0;
+  }
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   clist->build(atom->x, atom->type, nlocal, nall, typeflag, rows.data(), cut, neighbor->skin,
                force->newton_pair, nthreads);
@@ -578,7 +590,19 @@ void PairASPH::init_style()
                "force/area (micro, nano, si, cgs, lj), not units {}",
                update->unit_style);
   // no LAMMPS neighbour list: the pair loop runs over its own cluster pairs, rebuilt
-  // whenever LAMMPS re-neighbours (neighbor->ncalls)
+  // whenever LAMMPS re-neighbours (neighbor->ncalls), with the skin and the excluded
+  // type pairs of the neighbor and neigh_modify commands (build_clusters); the forms of
+  // neigh_modify that it cannot honour are refused
+  if (neighbor->nex_group > 0)
+    error->all(FLERR, "pair_style asph does not support neigh_modify exclude group (its own "
+               "pair list honours exclude type): give the bodies their own atom types and use "
+               "neigh_modify exclude type I J, or pair_style hybrid with pair_coeff I J none");
+  if (neighbor->nex_mol > 0)
+    error->all(FLERR, "pair_style asph does not support neigh_modify exclude molecule/intra "
+               "or molecule/inter (its own pair list honours exclude type)");
+  if (neighbor->includegroup)
+    error->all(FLERR, "pair_style asph does not support neigh_modify include (its own pair "
+               "list takes every atom of its types)");
   clist_ncalls = -1;
   diagnose = 1;
 }
