@@ -15,6 +15,7 @@
 
 #include "fix_asph.h"
 
+#include "asph_args.h"
 #include "asph_compat.h"
 #include "asph_layout.h"
 #include "asph_math.h"
@@ -46,12 +47,12 @@ constexpr int NRATE = 17;    // drho, du, dS (6), dG (9)
 constexpr int IS = 2, IG = 8;
 constexpr double INF = std::numeric_limits<double>::infinity();
 
-// positive finite number or an error naming the keyword and the value
-double positive(Error *error, const char *key, const char *value)
+// positive finite number (LAMMPS' utils::numeric) or an error naming the keyword and the value
+double positive(LAMMPS *lmp, const char *key, const char *value)
 {
-  double x = 0.0;
-  if (!asphtribo::params::parse_number(value, x) || !(x > 0.0) || !std::isfinite(x))
-    error->all(FLERR, "fix asph: {} = '{}' must be a number > 0", key, value);
+  const double x =
+      asphtribo::args::finite_numeric(FLERR, lmp, std::string("fix asph: ") + key, value);
+  if (!(x > 0.0)) lmp->error->all(FLERR, "fix asph: {} = '{}' must be a number > 0", key, value);
   return x;
 }
 }    // namespace
@@ -73,10 +74,10 @@ FixASPH::FixASPH(LAMMPS *lmp, int narg, char **arg) :
     if (iarg + 1 >= narg) error->all(FLERR, "fix asph: keyword {} needs a value", key);
     const std::string value = arg[iarg + 1];
     if (key == "cfl") {
-      cfl = positive(error, "cfl", arg[iarg + 1]);
+      cfl = positive(lmp, "cfl", arg[iarg + 1]);
       adaptive = 1;
     } else if (key == "dtmax") {
-      dtmax = positive(error, "dtmax", arg[iarg + 1]);
+      dtmax = positive(lmp, "dtmax", arg[iarg + 1]);
     } else if (key == "faults") {
       if (value != "error" && value != "warn")
         error->all(FLERR, "fix asph: faults = '{}' must be error or warn", value);

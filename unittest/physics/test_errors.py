@@ -124,7 +124,8 @@ CASES = [
     ("fix cfl<0", GOOD.replace("fix int all asph", "fix int all asph cfl -1"),
      r"fix asph: cfl = '-1' must be a number > 0", None),
     ("fix cfl text", GOOD.replace("fix int all asph", "fix int all asph cfl fast"),
-     r"fix asph: cfl = 'fast' must be a number > 0", None),
+     r"Expected floating point parameter instead of 'fast' in input script or data file.*"
+     r"fix_asph\.cpp", None),
     ("fix cfl no value", GOOD.replace("fix int all asph", "fix int all asph cfl"),
      r"fix asph: keyword cfl needs a value", None),
     ("fix keyword", GOOD.replace("fix int all asph", "fix int all asph foo 1"),

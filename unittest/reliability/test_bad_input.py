@@ -204,11 +204,13 @@ CASES = [
     ("fix asph: dtcheck no value", FIX + "fix int all asph dtcheck",
      r"fix asph: keyword dtcheck needs a value", {}),
     ("fix asph: dtmax text", FIX + "fix int all asph cfl 0.3 dtmax big",
-     r"fix asph: dtmax = 'big' must be a number > 0", {}),
+     r"Expected floating point parameter instead of 'big' in input script or data file.*"
+     r"fix_asph\.cpp", {}),
     ("fix asph: dtmax < 0", FIX + "fix int all asph cfl 0.3 dtmax -1",
      r"fix asph: dtmax = '-1' must be a number > 0", {}),
     ("fix asph: cfl inf", FIX + "fix int all asph cfl inf",
-     r"fix asph: cfl = 'inf' must be a number > 0", {}),
+     r"Expected floating point parameter instead of 'inf' in input script or data file.*"
+     r"fix_asph\.cpp", {}),
     ("fix asph: positional argument", FIX + "fix int all asph 0.3",
      r"fix asph: unknown keyword '0.3'", {}),
     ("fix asph: no such group", FIX + "fix int nogroup asph", r"Could not find fix group ID", {}),
