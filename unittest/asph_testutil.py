@@ -26,6 +26,25 @@ NATIVE_PLUGIN_CLEAR = LAMMPS_VERSION >= 20220623
 EXCEPTIONS = LAMMPS_VERSION >= 20230208
 
 
+def _cpu_flags():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("flags"):
+                    return set(line.split(":")[1].split())
+    except OSError:
+        pass
+    return set()
+
+
+# the vector loops of pair_style asph that this CPU can run, widest (the default) first;
+# ASPHTRIBO_ISA=<name> picks one, and one the CPU lacks is an error (doc/pair_asph.md)
+_FLAGS = _cpu_flags()
+ISAS = [i for i, ok in [("avx512", "avx512f" in _FLAGS),
+                        ("avx2", "avx2" in _FLAGS and "fma" in _FLAGS),
+                        ("baseline", True)] if ok]
+
+
 def _local_rows_extract_atom():
     """The tests read and write local atoms through lammps.numpy.extract_atom(name),
     whose rows were nlocal up to LAMMPS 2024. Since 19 Nov 2024 the row count comes
@@ -154,11 +173,12 @@ mass 1 {mass}
 """
 
 
-def run_smooth_example(workdir, args=(), np=1, inp="in.smooth", log="log.run", timeout=850):
+def run_smooth_example(workdir, args=(), np=1, inp="in.smooth", log="log.run", timeout=850,
+                       env=None):
     """Run examples/smooth's input (or another, e.g. ../common/in.resume) in `workdir`
     with copies of its data files, the shared inputs of examples/common and the
-    material file; `args` are NAME VALUE pairs for -var. Returns the log's path;
-    asserts the run succeeded."""
+    material file; `args` are NAME VALUE pairs for -var, `env` is added to the
+    environment (e.g. ASPHTRIBO_ISA). Returns the log's path; asserts the run succeeded."""
     import shutil
     src = SOURCE or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     ex = os.path.join(src, "examples")
@@ -171,7 +191,7 @@ def run_smooth_example(workdir, args=(), np=1, inp="in.smooth", log="log.run", t
     for k, v in zip(args[::2], args[1::2]):
         cmd += ["-var", k, str(v)]
     p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,
-                       env=clean_env())
+                       env={**clean_env(), **(env or {})})
     path = os.path.join(workdir, log)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:] + \
         (open(path).read()[-3000:] if os.path.exists(path) else "")

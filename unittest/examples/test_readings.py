@@ -13,9 +13,10 @@ import re
 import shutil
 import sys
 
+import numpy as np
 import pytest
 
-from asph_testutil import SOURCE, run_smooth_example
+from asph_testutil import ISAS, SOURCE, run_smooth_example
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = SOURCE or os.path.dirname(os.path.dirname(HERE))
@@ -27,9 +28,9 @@ sys.path.insert(0, os.path.join(SRC, "tools"))
 from asphtribo_tools.analysis import friction_analysis, load_series  # noqa: E402
 
 
-def slide(tmp, name, *args, np_=2, inp="in.smooth"):
+def slide(tmp, name, *args, np_=2, inp="in.smooth", env=None):
     """Run examples/smooth's input (or ../common/in.resume) in tmp/name; the log."""
-    return run_smooth_example(os.path.join(tmp, name), args, np=np_, inp=inp)
+    return run_smooth_example(os.path.join(tmp, name), args, np=np_, inp=inp, env=env)
 
 
 def tables(log):
@@ -54,6 +55,109 @@ def test_preset_matches_its_reference_log(preset):
         assert got["mu"][k] == pytest.approx(want["mu"][k], rel=1e-4), k
     assert got["fnor"]["mean"] == pytest.approx(want["fnor"]["mean"], rel=1e-6)
     assert got["stick_slip"]["ratio"] == pytest.approx(want["stick_slip"]["ratio"], abs=0.05)
+
+
+# the preset's constants (examples/common/README.md): PT and contact springs K = K_x,
+# damping gamma_dis, speed V, contact cutoff, the start-up's CFL factor
+K, KX, GAMMA, V, RCUT = 20.8, 20.8, 1000.0, 50.0, 1.0428
+
+
+def contact_geometry(path, t_slider=5, t_sub=2):
+    """From a data file: F_nor of eq. 19 at the built positions over the slider's
+    contact layer (type t_slider) against the substrate's (t_sub), summed pair by pair
+    in numpy (periodic in x, y), N_f, and the gap |l_c| between the two layers."""
+    lines = open(path).read().splitlines()
+    box = {w[2][0]: float(w[1]) - float(w[0]) for w in map(str.split, lines[:12])
+           if len(w) == 4 and w[2].endswith("lo")}
+    i = lines.index("Atoms # asph") + 2
+    rows = []
+    while i < len(lines) and lines[i].strip():
+        rows.append(lines[i].split())
+        i += 1
+    typ = np.array([int(r[1]) for r in rows])
+    x = np.array([[float(v) for v in r[4:7]] for r in rows])
+    a, b = x[typ == t_slider], x[typ == t_sub]
+    d = a[:, None, :] - b[None, :, :]
+    L = np.array([box["x"], box["y"]])
+    d[..., :2] -= L * np.round(d[..., :2] / L)
+    r = np.linalg.norm(d, axis=2)
+    on = r < RCUT
+    fz = (KX * (RCUT - r[on]) * d[..., 2][on] / r[on]).sum()
+    return fz, len(a), a[:, 2].min() - b[:, 2].max()
+
+
+def sliding_table(log):
+    """the sliding stage after the start-up (the last table) and the start-up's first
+    row, as dicts of columns"""
+    t = tables(log)
+    first = dict(zip(t[-3]["columns"], t[-3]["data"].T))
+    last = dict(zip(t[-1]["columns"], t[-1]["data"].T))
+    return first, last
+
+
+def test_preset_against_the_spring_lag_and_overlap_arithmetic(preset):
+    """Independent of any earlier log (doc/results.md, "What that mu measures"):
+    - F_nor at t = 0 is eq. 19 at the built positions, summed in numpy from the data
+      file (to 1e-8), about N_f K_x (r_cut - |l_c|) (the diagonal pairs add 0.01 %);
+    - F_fri in the steady window is the springs' pull on the contact layer, N_f K d,
+      with the lag d = V dt/(1 - exp(-gamma dt)) that tribo/damp integrate exact
+      leaves at the start-up's time step: mean within 1 %, positive throughout;
+    - mu = F_fri/F_nor row by row, and its mean is N_f K d over the mean F_nor (1 %);
+      F_nor grows from its t = 0 value as the slider settles.
+    Catches: a sign flip or a factor in F_fri, F_nor or mu, a lag that is not the
+    exact damping's, a contact force that is not eq. 19."""
+    fz, nf, gap = contact_geometry(os.path.join(EX, "smooth", "smooth-small.data"))
+    first, last = sliding_table(preset)
+    assert first["Time"][0] == 0.0
+    fnor0 = first["c_fric[2]"][0]
+    assert fnor0 == pytest.approx(fz, rel=1e-8)
+    assert fnor0 == pytest.approx(nf * KX * (RCUT - gap), rel=1e-3)
+    dt = first["Dt"][0]                  # the start-up step (CFL 0.03)
+    d = V * dt / (1 - np.exp(-GAMMA * dt))
+    got = friction_analysis(load_series(preset))
+    print(f"F_nor(0) {fnor0:.8g} (numpy {fz:.8g}); d = {d:.6g} um, N_f K d = {nf * K * d:.5g} "
+          f"nN, mean F_fri {got['ffri']['mean']:.5g}, mean F_nor {got['fnor']['mean']:.5g}, "
+          f"mean mu {got['mu']['mean']:.5g}")
+    assert got["ffri"]["mean"] == pytest.approx(nf * K * d, rel=0.01)
+    assert got["ffri"]["min"] > 0.8 * nf * K * d
+    ffri, fnor, mu = last["c_fric[1]"], last["c_fric[2]"], last["c_fric[3]"]
+    assert np.abs(mu - ffri / fnor).max() < 1e-8 * np.abs(mu).max()
+    assert got["mu"]["mean"] == pytest.approx(nf * K * d / got["fnor"]["mean"], rel=0.01)
+    assert fnor0 < got["fnor"]["min"]
+
+
+@pytest.mark.parametrize("isa", ISAS[1:])
+def test_preset_reference_log_holds_on_every_loop(isa, tmp_path):
+    """The preset with each narrower vector loop the CPU has (ASPHTRIBO_ISA; the
+    default, widest one made the reference log): the statistics to 1e-6 and every
+    thermo value to 1e-7 relative (or 1e-7 of its column's scale near zero), the
+    tolerance of another LAMMPS version. Measured: AVX2 and baseline reproduce the
+    printed 10 digits of every column except Q_visc (1e-12 of the run's energies).
+    The log must name the loop (one the CPU lacks is an error)."""
+    log = slide(str(tmp_path), isa, "reading", "paper-numbers", "load", 284, "slide", 0.1,
+                "rsteps", 0, env={"ASPHTRIBO_ISA": isa})
+    assert set(re.findall(r"vector loop: (\w+)", open(log).read())) == {isa}
+    got, want = friction_analysis(load_series(log)), friction_analysis(load_series(REFLOG))
+    for grp, k in [("mu", "mean"), ("mu", "min"), ("mu", "max"), ("fnor", "mean"),
+                   ("ffri", "mean"), ("stick_slip", "ratio")]:
+        assert got[grp][k] == pytest.approx(want[grp][k], rel=1e-6), (grp, k)
+    assert_thermo_close(tables(log), tables(REFLOG))
+
+
+def assert_thermo_close(got, want, rtol=1e-7):
+    """every value of every stage, by column name (columns the reference lacks, such as
+    a timing one, are left out), to rtol relative or rtol of the column's scale"""
+    assert len(got) == len(want)
+    scale = {}
+    for w in want:
+        for c, m in zip(w["columns"], np.abs(w["data"]).max(axis=0)):
+            scale[c] = max(scale.get(c, 0.0), m)
+    for g, w in zip(got, want):
+        assert g["data"].shape[0] == w["data"].shape[0], w["columns"]
+        idx = [g["columns"].index(c) for c in w["columns"]]
+        atol = rtol * np.array([scale[c] for c in w["columns"]])
+        bad = np.abs(g["data"][:, idx] - w["data"]) > rtol * np.abs(w["data"]) + atol
+        assert not bad.any(), "%s: rows %s" % (w["columns"], np.flatnonzero(bad.any(axis=1)))
 
 
 def test_preset_reproduces_the_papers_smooth_contact(preset):

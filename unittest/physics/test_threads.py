@@ -14,9 +14,8 @@ import os
 import numpy as np
 import pytest
 
-from asph_testutil import run_python
+from asph_testutil import ISAS, run_python
 from test_parallel import DRIVER, FIELDS, assert_same, load, script_head, write_block
-from test_vector_loops import ISAS
 
 VIRIAL_BODY = r'''
 lmp.commands_string(%(head)r)

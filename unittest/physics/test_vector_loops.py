@@ -20,27 +20,13 @@ import os
 import numpy as np
 import pytest
 
-from asph_testutil import run_python
+from asph_testutil import ISAS, run_python
 from test_pair_reference import MASSES, reference
 
 BOX, CUT, N = 3.0, 4.2, 21    # 21 atoms: two full clusters of 8 and one of 5
 # the largest relative error against the reference, per precision (doc/pair_asph.md,
 # Precision: float per pair, sums in double)
 RTOL = {"double": 1e-12, "mixed": 1e-6}
-
-
-def cpu_flags():
-    with open("/proc/cpuinfo") as f:
-        for line in f:
-            if line.startswith("flags"):
-                return set(line.split(":")[1].split())
-    return set()
-
-
-FLAGS = cpu_flags()
-ISAS = [i for i, ok in [("avx512", "avx512f" in FLAGS),
-                        ("avx2", "avx2" in FLAGS and "fma" in FLAGS),
-                        ("baseline", True)] if ok]
 
 
 def system(seed=11):
