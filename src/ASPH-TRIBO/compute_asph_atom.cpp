@@ -2,6 +2,7 @@
 
 #include "compute_asph_atom.h"
 
+#include "asph_args.h"
 #include "asph_math.h"
 
 #include "atom.h"
@@ -139,10 +140,8 @@ ComputeASPHAtom::ComputeASPHAtom(LAMMPS *lmp, int narg, char **arg) :
     if (iarg + 1 >= narg)
       error->all(FLERR, "compute asph/atom: keyword '{}' needs a value", arg[iarg]);
     const char *text = arg[iarg + 1];
-    char *end = nullptr;
-    const double value = strtod(text, &end);
-    if (end == text || *end != '\0')
-      error->all(FLERR, "compute asph/atom: {} = '{}' is not a number", arg[iarg], text);
+    const double value = asphtribo::args::finite_numeric(
+        FLERR, lmp, std::string("compute asph/atom: ") + arg[iarg], text);
     if (is_h_cr) {
       if (!std::isfinite(value) || value < 1.0)
         error->all(FLERR, "compute asph/atom: h_cr = {} must be finite and >= 1", text);

@@ -233,7 +233,8 @@ CASES = [
      r"asph_shape: G22 = 0 must be > 0", {}),
     # ---- compute asph/atom
     ("compute asph/atom: h_cr nan", pbase() + "compute a all asph/atom h_cr nan",
-     r"compute asph/atom: h_cr = nan must be finite and >= 1", {}),
+     r"Expected floating point parameter instead of 'nan' in input script or data file.*"
+     r"compute_asph_atom\.cpp", {}),
     ("compute asph/atom: positional", pbase() + "compute a all asph/atom 1.5",
      r"compute asph/atom: unknown keyword '1\.5'", {}),
     # ---- the plugin shim

@@ -340,14 +340,16 @@ run 0
         in p.out
 
 
+# LAMMPS' own message (utils::numeric) for a value that is not a number
+NOT_A_NUMBER = "Expected floating point parameter instead of '{}' in input script or data file"
 ERRORS = [
     ("compute a all asph/atom foo 1", "compute asph/atom: unknown keyword 'foo'"),
     ("compute a all asph/atom h_cr", "compute asph/atom: keyword 'h_cr' needs a value"),
-    ("compute a all asph/atom h_cr abc", "compute asph/atom: h_cr = 'abc' is not a number"),
+    ("compute a all asph/atom h_cr abc", NOT_A_NUMBER.format("abc")),
     ("compute a all asph/atom h_cr 0.5", "compute asph/atom: h_cr = 0.5 must be finite and >= 1"),
-    ("compute a all asph/atom h_cr inf", "compute asph/atom: h_cr = inf must be finite and >= 1"),
+    ("compute a all asph/atom h_cr inf", NOT_A_NUMBER.format("inf")),
     ("compute a all asph/atom scale", "compute asph/atom: keyword 'scale' needs a value"),
-    ("compute a all asph/atom scale x", "compute asph/atom: scale = 'x' is not a number"),
+    ("compute a all asph/atom scale x", NOT_A_NUMBER.format("x")),
     ("compute a all asph/atom scale 0", "compute asph/atom: scale = 0 must be finite and > 0"),
     ("compute a all asph/atom scale -1", "compute asph/atom: scale = -1 must be finite and > 0"),
     ("compute a nogroup asph/atom", "Could not find compute group ID"),
