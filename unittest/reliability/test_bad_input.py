@@ -378,8 +378,13 @@ print("NO ERROR")
     check_clean_error(p, pattern)
 
 
+# the number of cases, as doc/guarantees.md gives it (both change together)
+TOTAL = 234
+
+
 def test_count(capsys):
-    """the number of bad-input cases: the style tests' and this file's"""
+    """the number of bad-input cases: the style tests' and this file's, exactly the
+    number that doc/guarantees.md states"""
     new = len(CASES) + len(RESTART_CUTS) + len(PY_CASES)
     total = sum(EXISTING.values()) + new
     with capsys.disabled():
@@ -389,4 +394,6 @@ def test_count(capsys):
         print(f"  reliability/test_bad_input.py: {new}")
         print(f"bad-input cases: {total}")
     assert len({c[0] for c in CASES}) == len(CASES)
-    assert new >= 80 and total >= 200
+    assert total == TOTAL, f"{total} bad-input cases: update TOTAL and doc/guarantees.md"
+    doc = open(os.path.join(os.environ.get("ASPHTRIBO_SOURCE", ""), "doc", "guarantees.md")).read()
+    assert re.search(rf"\b{TOTAL} cases\b", doc), f"doc/guarantees.md does not say {TOTAL} cases"

@@ -8,9 +8,9 @@ rates of its first step from the state itself (with vest = v), not from the full
 estimates that the previous step used. So the reference for a continuation from the
 file written at step N is the run that started again at step N in the same process
 (`run N` then `run M`): the two agree to 1e-10 relative (round-off of a different
-atom order). The single uninterrupted `run N+M` differs from both by the
-integrator's error (1e-6 relative here), not by lost state; `run M pre no` would
-continue it exactly but is not possible across processes.
+atom order), read on 1, 2 or 4 ranks. The single uninterrupted `run N+M` differs from
+both by the integrator's error (1.4e-8 relative in x, 1.4e-6 in v here), not by lost
+state; `run M pre no` would continue it exactly but is not possible across processes.
 
 The sweep runner's side (each point recorded when it finishes; killed at random and
 restarted, only the missing points run) is in unittest/tools/test_sweep.py:
@@ -75,18 +75,24 @@ thermo_modify format float %.17g
 
 SAVE = """
 import json, numpy as np
-from lammps import LMP_STYLE_ATOM, LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY, LMP_TYPE_VECTOR
+from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
 def save(name):
-    ids = np.array(lmp.numpy.extract_atom("id")).argsort()
+    # by atom ID from every rank (gather_atoms); x unwrapped with the image flags
+    # (LAMMPS' default 10 bits per dimension)
     out = {{}}
-    out["xu"] = np.array(lmp.numpy.extract_compute("xu", LMP_STYLE_ATOM, LMP_TYPE_ARRAY))[ids].tolist()
-    for k in ("v", "rho", "esph", "smd_data_9", "smd_stress"):
-        out[k] = np.array(lmp.numpy.extract_atom(k))[ids].tolist()
+    x = np.array(lmp.gather_atoms("x", 1, 3)).reshape(-1, 3)
+    img = np.array(lmp.gather_atoms("image", 0, 1), dtype=np.int64)
+    lo, hi = lmp.extract_box()[:2]
+    shift = np.stack([(img & 1023) - 512, (img >> 10 & 1023) - 512, (img >> 20) - 512], 1)
+    out["xu"] = (x + shift * (np.array(hi) - np.array(lo))).tolist()
+    for k, n in (("v", 3), ("rho", 1), ("esph", 1), ("smd_data_9", 9), ("smd_stress", 6)):
+        out[k] = list(lmp.gather_atoms(k, 1, n))
     out["fri"] = np.array(lmp.numpy.extract_compute("fri", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)).tolist()
     out["dmp"] = lmp.extract_fix("dmp", 0, 0)
     out["t"] = lmp.extract_fix("spr", 0, 1, 3)
     out["step"] = lmp.extract_global("ntimestep")
-    json.dump(out, open(name, "w"))
+    if lmp.extract_setting("world_rank") == 0:
+        json.dump(out, open(name, "w"))
 import asphtribo
 lmp = asphtribo.lammps(cmdargs=["-log", "none", "-nocite"])
 """
@@ -94,8 +100,8 @@ lmp = asphtribo.lammps(cmdargs=["-log", "none", "-nocite"])
 N, M = 30, 30
 
 
-def run(code, cwd):
-    p = run_python(SAVE.format() + code, cwd=cwd, timeout=300)
+def run(code, cwd, np_=1):
+    p = run_python(SAVE.format() + code, cwd=cwd, timeout=300, np=np_)
     assert p.returncode == 0, p.out[-3000:]
 
 
@@ -108,20 +114,29 @@ def rel(a, b):
     return float(np.abs(a - b).max() / max(np.abs(b).max(), 1e-300))
 
 
-def test_continued_from_periodic_restart_equals_run_that_went_on(tmp_path):
-    d = str(tmp_path)
-    # A: one run of N + M steps writing periodic restart files (the continuation's file)
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """A: one run of N + M steps on 1 rank writing periodic restart files (the
+    continuation's file, at step N); C: the same, but a new run (a new run start) at
+    step N in the same process"""
+    d = str(tmp_path_factory.mktemp("restart"))
     run(f"""lmp.commands_string('''{SYSTEM}{FIXES}restart {N} r.*.restart
 run {N + M}''')
 save("a.json")
 """, d)
-    # C: the same, but a new run (a new run start) at step N in the same process
     run(f"""lmp.commands_string('''{SYSTEM}{FIXES}run {N}
 run {M}''')
 save("c.json")
 """, d)
-    # B: read the file written at step N, re-specify the fixes (and the pair_coeff of
-    # pair_style hybrid/overlay, which LAMMPS does not store in restart files), go on
+    return d, load(d + "/a.json"), load(d + "/c.json")
+
+
+# B on 1, 2 and 4 ranks: read the file written at step N (on 1 rank), re-specify the
+# fixes (and the pair_coeff of pair_style hybrid/overlay, which LAMMPS does not store
+# in restart files), go on
+@pytest.mark.parametrize("np_", [1, 2, 4])
+def test_continued_from_periodic_restart_equals_run_that_went_on(runs, np_):
+    d, a, c = runs
     run(f"""lmp.commands_string('''read_restart r.{N}.restart
 comm_modify vel yes
 pair_coeff * * zero
@@ -129,21 +144,23 @@ pair_coeff 1*3 1*3 asph 4.5
 pair_coeff 2 2 asph 4.5
 {FIXES}
 run {M}''')
-save("b.json")
-""", d)
-    a, b, c = load(d + "/a.json"), load(d + "/b.json"), load(d + "/c.json")
+save("b{np_}.json")
+""", d, np_)
+    b = load(d + f"/b{np_}.json")
     assert int(b["step"]) == int(c["step"]) == N + M
     assert np.abs(c["fri"]).max() > 0 and float(c["dmp"]) != 0 and np.abs(c["v"]).max() > 0
     worst = {}
     for k in ("xu", "v", "rho", "esph", "smd_data_9", "smd_stress", "fri", "dmp", "t"):
         worst[k] = rel(b[k], c[k])
         assert worst[k] < 1e-10, (k, worst[k])
-    print("restart continuation vs new run start at the same step:", worst)
-    # the uninterrupted run differs by the integrator's error only
-    diff = {k: rel(a[k], c[k]) for k in ("xu", "v", "rho", "smd_data_9")}
-    print("uninterrupted run vs run restarted at step N:", diff)
-    assert diff["xu"] < 1e-6 and diff["rho"] < 1e-4
-    assert abs(float(a["t"]) - float(c["t"])) < 1e-12
+    print(f"restart continuation on {np_} rank(s) vs new run start at the same step:", worst)
+    # the uninterrupted run differs by the integrator's error only (doc/guarantees.md,
+    # Not guaranteed: measured 1.4e-8 in x, 1.4e-6 in v, 1.4e-7 in rho)
+    diff = {k: rel(a[k], b[k]) for k in ("xu", "v", "rho", "smd_data_9")}
+    print(f"uninterrupted run vs continued on {np_} rank(s):", diff)
+    assert diff["xu"] < 1e-7 and diff["v"] < 1e-5 and diff["rho"] < 1e-6
+    assert diff["v"] > 1e-12    # (and it is not equal: the run start re-evaluates)
+    assert abs(float(a["t"]) - float(b["t"])) < 1e-12
 
 
 # ---------------------------------------------------------------- the earlier settings layout
