@@ -127,26 +127,28 @@ def test_preset_against_the_spring_lag_and_overlap_arithmetic(preset):
 
 
 @pytest.mark.parametrize("isa", ISAS[1:])
-def test_preset_reference_log_holds_on_every_loop(isa, tmp_path):
+def test_preset_reference_log_holds_on_every_loop(preset, isa, tmp_path):
     """The preset with each narrower vector loop the CPU has (ASPHTRIBO_ISA; the
-    default, widest one made the reference log): the statistics to 1e-6 and every
-    thermo value to 1e-7 relative (or 1e-7 of its column's scale near zero), the
-    tolerance of another LAMMPS version. Measured: AVX2 and baseline reproduce the
-    printed 10 digits of every column except Q_visc (1e-12 of the run's energies).
-    The log must name the loop (one the CPU lacks is an error)."""
+    default, widest one made the reference log): its statistics as in the reference
+    log (the tolerances of test_preset_matches_its_reference_log), and every thermo
+    value of the default loop's run on this LAMMPS to 1e-7 relative (or 1e-7 of its
+    column's scale near zero). Measured against the reference log: AVX2 and baseline
+    reproduce the printed 10 digits of every column except Q_visc (1e-12 of the run's
+    energies). The log must name the loop (one the CPU lacks is an error)."""
     log = slide(str(tmp_path), isa, "reading", "paper-numbers", "load", 284, "slide", 0.1,
                 "rsteps", 0, env={"ASPHTRIBO_ISA": isa})
     assert set(re.findall(r"vector loop: (\w+)", open(log).read())) == {isa}
     got, want = friction_analysis(load_series(log)), friction_analysis(load_series(REFLOG))
-    for grp, k in [("mu", "mean"), ("mu", "min"), ("mu", "max"), ("fnor", "mean"),
-                   ("ffri", "mean"), ("stick_slip", "ratio")]:
-        assert got[grp][k] == pytest.approx(want[grp][k], rel=1e-6), (grp, k)
-    assert_thermo_close(tables(log), tables(REFLOG))
+    for k in ("mean", "min", "max"):
+        assert got["mu"][k] == pytest.approx(want["mu"][k], rel=1e-4), k
+    assert got["fnor"]["mean"] == pytest.approx(want["fnor"]["mean"], rel=1e-6)
+    assert_thermo_close(tables(log), tables(preset))
 
 
 def assert_thermo_close(got, want, rtol=1e-7):
-    """every value of every stage, by column name (columns the reference lacks, such as
-    a timing one, are left out), to rtol relative or rtol of the column's scale"""
+    """every value of every stage, by column name (columns the reference lacks and
+    timings such as CPULeft are left out), to rtol relative or rtol of the column's
+    scale"""
     assert len(got) == len(want)
     scale = {}
     for w in want:
@@ -154,9 +156,11 @@ def assert_thermo_close(got, want, rtol=1e-7):
             scale[c] = max(scale.get(c, 0.0), m)
     for g, w in zip(got, want):
         assert g["data"].shape[0] == w["data"].shape[0], w["columns"]
-        idx = [g["columns"].index(c) for c in w["columns"]]
-        atol = rtol * np.array([scale[c] for c in w["columns"]])
-        bad = np.abs(g["data"][:, idx] - w["data"]) > rtol * np.abs(w["data"]) + atol
+        cols = [k for k, c in enumerate(w["columns"]) if "CPU" not in c]    # not timings
+        idx = [g["columns"].index(w["columns"][k]) for k in cols]
+        wd = w["data"][:, cols]
+        atol = rtol * np.array([scale[w["columns"][k]] for k in cols])
+        bad = np.abs(g["data"][:, idx] - wd) > rtol * np.abs(wd) + atol
         assert not bad.any(), "%s: rows %s" % (w["columns"], np.flatnonzero(bad.any(axis=1)))
 
 

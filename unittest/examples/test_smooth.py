@@ -15,7 +15,8 @@ examples/smooth/log.16Dec26.smooth.g++.2:
   N_f/N of its 64 of 256 particles, over the slider the load, F_fri oscillating about
   zero with the period of one lattice spacing of sliding (a/V);
 - the first 0.05 us with each narrower vector loop the CPU has (AVX2, baseline):
-  every thermo value of the reference at 1e-7 (measured: the printed 10 digits).
+  every thermo value of the default loop's run at 1e-7 (measured against the
+  reference log: the printed 10 digits).
 
 Checked against the other logs of examples/smooth: the run started from rest
 (-var vstart 0) fails the statistics (mu mean 0.153 vs 0.00036) and the thermo check;
@@ -176,16 +177,18 @@ def test_thermo_values_match_reference_to_roundoff(run):
                 r, " ".join(w["columns"]), g["data"][r], w["data"][r])
 
 
-# Catches: a vector loop (AVX2, baseline) whose arithmetic differs from the one that
-# made the reference by more than round-off, on the whole example: preparation,
-# start of sliding, contact and springs. The first 0.05 us (163 steps) of sliding,
-# each row against the reference's row of the same step.
+# Catches: a vector loop (AVX2, baseline) whose arithmetic differs from the default
+# one by more than round-off, on the whole example: preparation, start of sliding,
+# contact and springs. The first 0.05 us (163 steps) of sliding, each row against the
+# row of the same step of the default loop's run on this LAMMPS (which matches the
+# reference log, above; measured: AVX2 and baseline reproduce the reference's printed
+# 10 digits).
 @pytest.mark.parametrize("isa", ISAS[1:])
-def test_reference_holds_on_every_loop(isa, tmp_path):
+def test_reference_holds_on_every_loop(run, isa, tmp_path):
     log = run_smooth_example(str(tmp_path), ("slide", 0.05, "rsteps", 0), np=NP,
                              log="log.smooth", env={"ASPHTRIBO_ISA": isa})
     assert set(re.findall(r"vector loop: (\w+)", open(log).read())) == {isa}
-    got, want = tables(log), tables(REFLOG)
+    got, want = tables(log), tables(run)
     assert len(got) == len(want)
     scale = {}
     for w in want:
@@ -196,8 +199,9 @@ def test_reference_holds_on_every_loop(isa, tmp_path):
                                        return_indices=True)
         # (the shorter run's last row is at its own last step)
         assert len(steps) >= len(g["data"]) - 1, "rows at steps the reference lacks"
-        idx = [g["columns"].index(c) for c in w["columns"]]
-        gd, wd = g["data"][gi][:, idx], w["data"][wi]
-        atol = 1e-7 * np.array([scale[c] for c in w["columns"]])
+        cols = [k for k, c in enumerate(w["columns"]) if "CPU" not in c]    # not timings
+        idx = [g["columns"].index(w["columns"][k]) for k in cols]
+        gd, wd = g["data"][gi][:, idx], w["data"][wi][:, cols]
+        atol = 1e-7 * np.array([scale[w["columns"][k]] for k in cols])
         bad = np.abs(gd - wd) > 1e-7 * np.abs(wd) + atol
         assert not bad.any(), "%s at steps %s" % (w["columns"], steps[bad.any(axis=1)][:5])
