@@ -1,8 +1,9 @@
 """pair_style asph ... precision mixed: the per-pair arithmetic in float, every sum in
 double (pair_asph_kernel.h). Close to double (float round-off, not more), momentum
 still conserved pair by pair, restart continuation exact, the keyword checked, the
-choice reported. How it does on every physics test: bench/precision.py and
-doc/performance.md (the tests that compare runs to 1e-10 differ at float round-off)."""
+choice reported. The physics tests of laws run in both precisions themselves (their
+`prec` parameter); bench/precision.py sets them side by side, with the tests that
+compare runs to 1e-10, which differ at float round-off (doc/performance.md)."""
 
 import os
 
