@@ -240,3 +240,42 @@ run 0
                                rtol=1e-13)
     out, info = PT.particles_plot(str(tmp_path / "shape.dump"), str(tmp_path / "shape.png"))
     assert info["n"] == 18 and os.path.getsize(out) > 5000
+
+
+@pytest.mark.skipif(not LMP_ASPH or not os.path.exists(LMP_ASPH),
+                    reason="ASPHTRIBO_LMP_ASPH (lmp_asph) not available")
+def test_example_dump_and_progress_switches(tmp_path):
+    """examples/smooth with -var dump 2 -var progress yes (7 steps of the literal reading):
+    a dump every 2 steps with the OVITO columns (radii 0.03/G_ii of the built kernels,
+    unit quaternions), thermo ending v_done (100 t/slide) and CPULeft, the total printed
+    before the run; and with the defaults no dump and no v_done."""
+    from asph_testutil import run_smooth_example
+    from asphtribo_tools.analysis import read_log
+    log = run_smooth_example(str(tmp_path / "on"), ("reading", "literal", "slide", 0.002,
+                                                    "rsteps", 0, "every", 1, "dump", 2,
+                                                    "progress", "yes"))
+    text = open(log).read()
+    assert "sliding: to t = 0.002 us, V t = 0.1 um" in text
+    t = read_log(log)[-1]
+    assert t["columns"][-2:] == ["v_done", "CPULeft"]
+    last = t["data"][-1]
+    steps = int(last[t["columns"].index("Step")])
+    assert last[-2] == pytest.approx(100 * last[t["columns"].index("Time")] / 0.002, rel=1e-8)
+    dump = str(tmp_path / "on" / "smooth.dump")
+    frames = [PT.read_dump(dump, k) for k in range(steps // 2 + 1)]
+    assert [f["step"] for f in frames] == list(range(0, steps + 1, 2))
+    with pytest.raises(PT.DumpError):
+        PT.read_dump(dump, steps // 2 + 1)
+    cols = frames[-1]["columns"]
+    assert cols[:8] == ["id", "type", "x", "y", "z", "vx", "vy", "vz"]
+    assert cols[8:15] == ["c_ell[%d]" % k for k in range(24, 31)]
+    pos, r, R = PT.ellipsoids(frames[-1])
+    assert len(pos) == 832
+    np.testing.assert_allclose(r, np.broadcast_to([0.15, 0.15, 0.3], r.shape), rtol=1e-4)
+    q = frames[-1]["data"][:, 11:15]
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-6)   # as printed
+    off = run_smooth_example(str(tmp_path / "off"), ("reading", "literal", "slide", 0.001,
+                                                     "rsteps", 0))
+    assert read_log(off)[-1]["columns"][-2:] != ["v_done", "CPULeft"]
+    assert read_log(off)[-1]["columns"][-1] == "CPULeft"
+    assert not os.path.exists(str(tmp_path / "off" / "smooth.dump"))
