@@ -54,7 +54,7 @@ const Style styles[] = {
     {"pair", "asph", "ASPH solid: forces, drho, du, L, dS/dt, dG/dt", &make1<PairASPH>, nullptr},
     {"fix", "asph", "ASPH time integration of x, v, rho, u, S, G", nullptr, &make2<FixASPH>},
     {"command", "asph_shape", "set ASPH kernel shape G (eq. 7-9)", &make1<ASPHShape>, nullptr},
-    {"compute", "asph/atom", "per-atom G, S, rho, u, p, c, kernel semi-axes", nullptr,
+    {"compute", "asph/atom", "per-atom G, S, rho, u, p, c, kernel ellipsoid (OVITO)", nullptr,
      &make2<ComputeASPHAtom>},
     {"fix", "tribo/spring", "PT springs and load (eq. 18)", nullptr, &make2<FixTriboSpring>},
     {"fix", "tribo/damp", "dissipation to a velocity (eq. 17)", nullptr, &make2<FixTriboDamp>},
