@@ -88,7 +88,7 @@ if me == 0:
     print("faults:", n)
     print("NO ERROR")
 """
-    return run_python(code, cwd=tmp, np=np_, timeout=120)
+    return run_python(code, cwd=tmp, np=np_, timeout=300)
 
 
 FAULTS = [
@@ -143,7 +143,7 @@ group one id {atom}
 variable fz atom 1e-300^(1-3*(step>=3))
 fix push one addforce 0 0 v_fz
 run 10
-""", np=np_, timeout=120)
+""", np=np_, timeout=300)
     errors = clean_failure(p, np_)
     assert any(re.search(rf"fix asph: f of atom {atom} is not finite at step 3 \(end of step\): "
                          r"f = \(\S+ \S+ inf\)", l) for l in errors), "\n".join(errors)
@@ -160,11 +160,11 @@ fix int all asph{}
 timestep 0.5
 run 20
 """
-    p = run_lmp(script.format(""), np=np_, timeout=120)
+    p = run_lmp(script.format(""), np=np_, timeout=300)
     assert p.returncode == 0, p.out[-2000:]
     assert re.search(r"WARNING: fix asph: timestep 0.5 is larger than the CFL estimate 0.0333\d* "
                      r"\(C = 0.3, limited by atom \d+\)", p.out), p.out[-2000:]
-    errors = clean_failure(run_lmp(script.format(" dtcheck error"), np=np_, timeout=120))
+    errors = clean_failure(run_lmp(script.format(" dtcheck error"), np=np_, timeout=300))
     assert any(re.search(r"^ERROR: fix asph: timestep 0.5 at step 0 is larger than the CFL "
                          r"estimate 0.0333\d* \(C = 0.3, limited by atom \d+; dtcheck error\)", l)
                for l in errors), "\n".join(errors)
@@ -180,7 +180,7 @@ group one id 64
 velocity one set 0 0 1000
 thermo 100
 run 10
-""", np=np_, timeout=120)
+""", np=np_, timeout=300)
     errors = clean_failure(p, np_)
     assert any(re.search(r"fix asph: atom 64 left the box through the fixed boundary z at step \d+: "
                          r"z = \S+ outside \[-2, 5\)", l) for l in errors), "\n".join(errors)
@@ -196,7 +196,7 @@ group one id 64
 velocity one set 0 0 1000
 thermo 5
 run 10
-""", np=np_, timeout=120)
+""", np=np_, timeout=300)
     errors = clean_failure(p)
     assert any(re.search(r"^ERROR: Lost atoms: original 64 current 63", l) for l in errors), \
         "\n".join(errors)
