@@ -61,11 +61,18 @@ layers before the ``gap`` shift), in its own column or in a neighbouring row's c
 flanks of a steep sinusoid and the slider's edge rows that face the other body join
 the layer, and every particle within r_cut of the other body is in it (tested); for a
 smooth contact the layer is exactly the facing layer of each body.
+
+That is the "surface" layer. The "band" layer (doc/tools.md, ``band_masks``) is the band
+the interface spans: every slider particle lower than the highest mobile substrate
+particle + gap, every mobile substrate particle higher than the lowest slider particle
+- gap; (1 + N_am) particles per column on average for a conformal wave. The groups
+file names both (``write_groups``); the atom types are those of the surface layer.
 """
 
 import json
 import math
 import os
+import sys
 
 import numpy as np
 
@@ -203,6 +210,7 @@ def build(slider=(30, 30, 10), substrate=(80, 50, 10), n_am=0.0, n_wl=None,
     zs = (nzs - 0.5) * C_Z + sinusoid(xcol if wave_axis == "x" else ycol, n_am, n_wl,
                                       wave_axis)
     p = np.ceil(zs / C_Z - 1e-9).astype(int) - 1
+    warnings = wave_warnings(p, n_am, n_wl)
     if rough == "both":
         ktop, kbot = p, p + 1
     elif rough == "substrate":
@@ -289,14 +297,63 @@ def build(slider=(30, 30, 10), substrate=(80, 50, 10), n_am=0.0, n_wl=None,
         "slider_origin_sites": [int(i0), int(j0)],
         "substrate_top_z_range_um": [float(sub_top.min()), float(sub_top.max())],
     }
+    info["contact_counts"] = {}
+    band = band_masks(x, types, gap)
+    for name, sel in (("slider", types >= 4), ("substrate", (types == 1) | (types == 2))):
+        info["contact_counts"][name] = {
+            "surface": int((types == (5 if name == "slider" else 2)).sum()),
+            "band": int(band[name].sum()), "columns": n_columns(x[sel])}
+    info["warnings"] = warnings
     if n_am > 0:
+        info["wave_layers"] = float(p.max() - p.min()) / 2.0
         lam = float(n_wl) * B_PAPER
         info["max_slope"] = 2 * math.pi * n_am * C_Z / lam
         info["mean_abs_slope"] = 4 * n_am * C_Z / lam        # mean |dz/ds| of the sinusoid
         # a wave along x is refused unless periodic in x; it is constant along y
         info["periodic_in_y"] = bool(wave_axis == "x"
                                      or abs(Ly / lam - round(Ly / lam)) < 1e-9)
-    return System(x, types, box, info)
+    system = System(x, types, box, info)
+    system.band = band
+    return system
+
+
+def wave_warnings(p, n_am, n_wl):
+    """A wave sampled at too few sites per wavelength spans fewer whole layers than
+    the amplitude asks for (peak to peak 2 N_am, p: the quantised surface): say so."""
+    if n_am <= 0:
+        return []
+    have, want = int(p.max() - p.min()), int(math.floor(2.0 * n_am + 1e-9))
+    if have >= want:
+        return []
+    return ["the wavelength N_wl = %g lattice spacings is too short for the lattice "
+            "to carry the amplitude N_am = %g: the quantised wave spans %d layers peak "
+            "to peak, not %d (amplitude %.3g layers); its contact band is smaller than "
+            "(1 + N_am) particles per column" % (n_wl, n_am, have, want, have / 2.0)]
+
+
+def band_masks(x, types, gap):
+    """The contact band (doc/tools.md, asph-build): every slider particle lower than
+    the highest mobile substrate particle + gap, every mobile substrate particle higher
+    than the lowest slider particle - gap (gap: the built vertical distance between
+    facing particles, |l_c| by default). For a flat contact: the two facing layers."""
+    sl, sub = types >= 4, (types == 1) | (types == 2)
+    tol = 1e-6 * C_Z
+    z = x[:, 2]
+    return {"slider": sl & (z <= z[sub].max() + gap + tol),
+            "substrate": sub & (z >= z[sl].min() - gap - tol)}
+
+
+def n_columns(x):
+    """Number of distinct (x, y) columns of the positions x."""
+    return int(len(np.unique(np.round(x[:, :2], 6), axis=0)))
+
+
+def id_ranges(mask):
+    """Runs of True in mask as 1-based inclusive atom-ID ranges [(first, last), ...]."""
+    m = np.concatenate([[False], np.asarray(mask, dtype=bool), [False]]).astype(int)
+    d = np.diff(m)
+    first, last = np.flatnonzero(d == 1) + 1, np.flatnonzero(d == -1)
+    return list(zip(first.tolist(), last.tolist()))
 
 
 def paper_comparison(system):
@@ -331,13 +388,28 @@ def write_data(system, path, rho=RHO, u=U_DEFAULT, mass=MASS, title=None):
                     % (i, t, rho, u, x, y, z, x, y, z))
 
 
-def write_groups(path, data_name=""):
-    """An include file defining the groups by type (see GROUPS)."""
+def write_groups(path, data_name="", system=None, per_line=8):
+    """An include file defining the groups by type (see GROUPS) and, given the system,
+    the two contact layers by name: <body>_contact_surface (types 2, 5, the same atoms
+    as <body>_contact) and <body>_contact_band (by atom ID ranges, see band_masks)."""
     with open(path, "w") as f:
         f.write("# groups of %s by atom type (written by asph-build)\n" % (data_name or
                                                                            "the data file"))
         for name, types in GROUPS:
             f.write("group %-17s type %s\n" % (name, " ".join(map(str, types))))
+        if system is None:
+            return
+        f.write("# the contact layers: surface (types 2, 5) and band (atoms within the "
+                "gap of the\n# other body's extreme particle); in.slide's -var layer "
+                "picks one (doc/tools.md)\n")
+        for body, t in (("substrate", 2), ("slider", 5)):
+            f.write("group %s_contact_surface type %d\n" % (body, t))
+        for body in ("substrate", "slider"):
+            r = ["%d" % a if a == b else "%d:%d" % (a, b)
+                 for a, b in id_ranges(system.band[body])]
+            for k in range(0, len(r), per_line):
+                f.write("group %s_contact_band id %s\n"
+                        % (body, " ".join(r[k:k + per_line])))
 
 
 def report(system, compare_paper=False):
@@ -368,6 +440,14 @@ def report(system, compare_paper=False):
     ]
     for t in range(1, 6):
         lines.append("  type %d %-30s %d" % (t, TYPE_NAMES[t], c["by_type"][str(t)]))
+    cc = i.get("contact_counts")
+    if cc:
+        lines.append("contact layers (surface / band): " + ", ".join(
+            "%s %d / %d (%.4g / %.4g per column)" % (
+                b, cc[b]["surface"], cc[b]["band"], cc[b]["surface"] / cc[b]["columns"],
+                cc[b]["band"] / cc[b]["columns"]) for b in ("slider", "substrate")))
+    for w in i.get("warnings", []):
+        lines.append("WARNING: " + w)
     if compare_paper:
         for k, v in paper_comparison(system).items():
             lines.append("  paper's %s: %d particles; built %d (ratio %.3f)"
@@ -386,7 +466,10 @@ def main(argv=None):
         "(one CG particle per cell l_a, l_b, l_c of doc/model.md section 9; mass 1.061 pg) and write "
         "a LAMMPS data file for atom_style asph (units micro) plus an include file of "
         "group commands. Atom types: 1 substrate bulk, 2 substrate contact layer, "
-        "3 substrate fixed bottom layer, 4 slider bulk, 5 slider contact layer.",
+        "3 substrate fixed bottom layer, 4 slider bulk, 5 slider contact layer. The "
+        "groups file also names two readings of the contact layers: "
+        "<body>_contact_surface (types 2, 5) and <body>_contact_band (the band the "
+        "interface spans, by atom ID), for in.slide's -var layer surface|band.",
         epilog="Examples:\n  asph-build -o slab.data --paper\n"
         "  asph-build -o small.data --slider 12 12 5 --substrate 24 20 5\n"
         "  asph-build -o rough.data --slider 30 30 10 --substrate 60 40 12 "
@@ -460,7 +543,9 @@ def main(argv=None):
     except (BuildError, OSError) as e:
         ap.exit(2, "asph-build: error: %s\n" % e)
     groups = a.groups or (os.path.splitext(a.output)[0] + ".groups")
-    write_groups(groups, os.path.basename(a.output))
+    write_groups(groups, os.path.basename(a.output), system)
+    for w in system.info["warnings"]:
+        sys.stderr.write("asph-build: WARNING: %s\n" % w)
     system.info["data_file"] = a.output
     system.info["groups_file"] = groups
     system.info["u"] = a.u

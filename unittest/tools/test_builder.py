@@ -341,3 +341,126 @@ def test_wave_axis_x_periodicity_and_the_default_y(tmp_path):
     err = p.stderr.strip().splitlines()
     assert len(err) == 1 and "periodic" in err[0] and "N_wl = 6" in err[0]
     assert not (tmp_path / "x.data").exists()
+
+
+# ---- the two contact layers: surface (types 2, 5) and band -------------------------
+
+def _per_column(x):
+    return len(np.unique(np.round(x[:, :2], 6), axis=0))
+
+
+def test_smooth_contact_band_is_the_surface_layer():
+    """A flat contact: the band the interface spans is the facing layer of each body,
+    one particle per column, the same atoms as types 5 and 2."""
+    s = B.build(slider=(8, 8, 4), substrate=(16, 12, 3))
+    assert np.array_equal(s.band["slider"], s.types == 5)
+    assert np.array_equal(s.band["substrate"], s.types == 2)
+    cc = s.info["contact_counts"]
+    assert cc["slider"] == {"surface": 64, "band": 64, "columns": 64}
+    assert cc["substrate"] == {"surface": 192, "band": 192, "columns": 192}
+    assert s.info["warnings"] == []
+
+
+@pytest.mark.parametrize("n_am,nz,band", [(0, 5, 64), (1, 5, 128), (2, 5, 192), (3, 5, 256),
+                                          (4, 6, 320)])
+def test_conformal_wave_band_holds_one_plus_n_am_particles_per_column(n_am, nz, band):
+    """The shipped N_wl = 12 files (slider 8 x 8 over 12 rows): the band is (1 + N_am)
+    slider particles per column, every slider particle lower than the substrate's highest
+    + |l_c|, and it contains the surface layer."""
+    s = B.build(slider=(8, 8, 4), substrate=(16, 12, nz), n_am=n_am, n_wl=12)
+    sl = s.types >= 4
+    sub = (s.types == 1) | (s.types == 2)
+    assert s.band["slider"].sum() == band == (1 + n_am) * _per_column(s.x[sl])
+    z = s.x[:, 2]
+    top, bot = z[sub].max(), z[sl].min()
+    assert np.all(z[s.band["slider"]] < top + C + 1e-9)
+    assert np.all(z[sl & ~s.band["slider"]] > top + C + 1e-9)
+    assert np.all(z[s.band["substrate"]] > bot - C - 1e-9)
+    assert np.all(z[sub & ~s.band["substrate"]] < bot - C - 1e-9)
+    assert not s.band["substrate"][s.types == 3].any()           # the fixed layer: never
+    assert np.all(s.band["slider"][s.types == 5]) and np.all(s.band["substrate"][s.types == 2])
+    assert s.info["contact_counts"]["slider"]["band"] == band
+    assert s.info["warnings"] == []
+
+
+def test_short_wavelength_warns_and_carries_a_smaller_band(tmp_path):
+    """N_wl = 4 rows sample sin at +-45 deg: a 3-layer amplitude is quantised to 2
+    layers, so the band holds 3, not 4, particles per column; the builder says so."""
+    s = B.build(slider=(8, 8, 4), substrate=(16, 12, 5), n_am=3, n_wl=4)
+    assert s.info["wave_layers"] == 2.0 and s.band["slider"].sum() == 3 * 64
+    assert len(s.info["warnings"]) == 1 and "too short" in s.info["warnings"][0]
+    assert B.build((8, 8, 4), (16, 12, 5), n_am=3, n_wl=6).info["warnings"] == []
+    out = str(tmp_path / "w4.data")
+    p = subprocess.run([PY, os.path.join(TOOLS, "asph-build"), "-o", out, "--slider", "8",
+                        "8", "4", "--substrate", "16", "12", "5", "--n-am", "3",
+                        "--n-wl", "4"], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0
+    assert "WARNING" in p.stderr and "too short" in p.stderr
+    assert "WARNING" in p.stdout and "slider 192 / 192" in p.stdout
+
+
+def _group_ids(text, name):
+    ids = set()
+    for line in text.splitlines():
+        w = line.split()
+        if w[:3] == ["group", name, "id"]:
+            for r in w[3:]:
+                a, _, b = r.partition(":")
+                ids.update(range(int(a), int(b or a) + 1))
+    return ids
+
+
+def test_groups_file_names_both_layers_by_compact_id_ranges(tmp_path):
+    s = B.build(slider=(8, 8, 4), substrate=(16, 12, 5), n_am=3, n_wl=12)
+    path = str(tmp_path / "s.groups")
+    B.write_groups(path, "s.data", s, per_line=3)
+    text = open(path).read()
+    assert "group slider_contact_surface type 5" in text
+    assert "group substrate_contact_surface type 2" in text
+    assert "group slider_contact    type 5" in text                 # as before
+    for body in ("slider", "substrate"):
+        want = set((np.flatnonzero(s.band[body]) + 1).tolist())
+        assert _group_ids(text, body + "_contact_band") == want
+    # one ID range per row at most (the band is the bottom / top layers of each row)
+    nr = sum(len(l.split()) - 3 for l in text.splitlines()
+             if l.startswith("group slider_contact_band id"))
+    assert nr <= 8
+    assert B.id_ranges([True, True, False, True, False, False, True]) == [(1, 2), (4, 4),
+                                                                        (7, 7)]
+    assert B.id_ranges([False, False]) == []
+
+
+def _slide_groups_script(data, layer):
+    common = os.path.join(os.path.dirname(os.path.dirname(HERE)), "examples", "common")
+    return f"""variable data index {data}
+units micro
+atom_style asph
+boundary p p f
+read_data {data}.data
+include {data}.groups
+include {common}/layer-{layer}.in
+print "COUNT $(count(slider_contact)) $(count(substrate_contact)) $(count(contact))"
+"""
+
+
+@needs_lmp
+def test_in_slide_layer_switch_picks_the_groups(tmp_path):
+    """examples/common's layer-band.in turns slider_contact / substrate_contact into the
+    band; layer-surface.in keeps types 5 / 2; an old groups file gives a clear error."""
+    from asph_testutil import run_lmp
+    _build_cli(str(tmp_path), "--slider", "8", "8", "4", "--substrate", "16", "12", "5",
+               "--n-am", "2", "--n-wl", "12")
+    data = os.path.join(str(tmp_path), "sys")
+    got = {}
+    for layer in ("surface", "band"):
+        p = run_lmp(_slide_groups_script(data, layer), cwd=str(tmp_path))
+        assert p.returncode == 0, p.out[-3000:]
+        got[layer] = [int(v) for l in p.stdout.splitlines() if l.startswith("COUNT")
+                      for v in l.split()[1:]]
+    assert got["surface"] == [104, 320, 424]
+    assert got["band"] == [192, 576, 768]
+    # a groups file as the previous builder wrote it (by type only)
+    B.write_groups(data + ".groups", "sys.data")
+    p = run_lmp(_slide_groups_script(data, "band"), cwd=str(tmp_path))
+    assert p.returncode != 0
+    assert "layer band" in p.out and "slider_contact_band" in p.out and "rebuild" in p.out
