@@ -624,7 +624,8 @@ double PairASPH::init_one(int i, int j)
 /* ----------------------------------------------------------------------
    restart: the settings field by field, after a format tag. Format 2:
      double -2; int n; n doubles, the keywords of pp::param_specs in order;
-     int m; m ints, visc and precision.
+     int m; m ints, visc and precision. A setting added later goes at the end of
+     its list, so that files without it still read.
    Format 1 (the files written before format 2; read only) is the Params struct as
    raw bytes: the 7 doubles in the same order, then visc and an int that is precision
    or, in files from before that keyword, padding. Its first double is alpha_W > 0,
@@ -673,16 +674,20 @@ void PairASPH::read_restart_settings(FILE *fp)
       if (first != -SETTINGS_FORMAT)
         error->one(FLERR, "pair_style asph: the restart file's settings have the format tag {} "
                    "(this version reads -{} and the earlier raw layout)", first, SETTINGS_FORMAT);
+      // a file with fewer settings (from before one was added at the end) leaves the
+      // rest at their defaults; one with more is from a newer version
       read(&nreal, sizeof(int), 1);
-      if (nreal != pp::NPARAM)
-        error->one(FLERR, "pair_style asph: the restart file holds {} real settings, not {}",
-                   nreal, pp::NPARAM);
-      for (int k = 0; k < pp::NPARAM; ++k) read(&real(k), sizeof(double), 1);
+      if (nreal < 0 || nreal > pp::NPARAM)
+        error->one(FLERR, "pair_style asph: the restart file holds {} real settings; this "
+                   "version knows {}", nreal, pp::NPARAM);
+      for (int k = 0; k < nreal; ++k) read(&real(k), sizeof(double), 1);
       read(&nint, sizeof(int), 1);
-      if (nint != NSETTINGS_INT)
-        error->one(FLERR, "pair_style asph: the restart file holds {} integer settings, not {}",
-                   nint, NSETTINGS_INT);
-      read(ints, sizeof(int), NSETTINGS_INT);
+      if (nint < 0 || nint > NSETTINGS_INT)
+        error->one(FLERR, "pair_style asph: the restart file holds {} integer settings; this "
+                   "version knows {}", nint, NSETTINGS_INT);
+      ints[0] = par.visc;
+      ints[1] = par.precision;
+      read(ints, sizeof(int), nint);
       par.visc = ints[0];
       par.precision = ints[1];
     }
