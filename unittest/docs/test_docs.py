@@ -14,6 +14,10 @@ import sys
 
 import pytest
 
+# paths outside the repository that no page may send a user to (the team's own notes);
+# joined here so that this file does not name them itself
+OUTSIDE = ("../" + "shared", "shared" + "/spec")
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = os.environ.get("ASPHTRIBO_SOURCE") or os.path.dirname(os.path.dirname(HERE))
 TOOLS = os.path.join(SRC, "tools")
@@ -233,7 +237,7 @@ def test_nothing_refers_to_files_outside_the_repository():
                 except (UnicodeDecodeError, OSError):
                     continue                       # binary: images, restart files
                 for n, line in enumerate(text.splitlines(), 1):
-                    if "../shared" in line or "shared/spec" in line:
+                    if any(w in line for w in OUTSIDE):
                         bad.append("%s:%d: %s" % (rel(p), n, line.strip()[:100]))
     assert not bad, "\n".join(bad)
 
