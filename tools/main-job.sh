@@ -77,8 +77,9 @@ export PYTHONPATH=$build/python:$repo/tools${PYTHONPATH:+:$PYTHONPATH}
 py=/usr/bin/python3
 {
   echo "== reading default: steady sliding from the loaded equilibrium (10 uN, 20 um)"
-  $py "$repo/tools/asph-analyze" friction log.smooth
-  $py "$repo/tools/asph-analyze" energy log.smooth --part f_dsl --part f_dsb
+  # over whole lattice periods: the stored contact energy swings with them (doc/tools.md)
+  $py "$repo/tools/asph-analyze" friction log.smooth --period auto
+  $py "$repo/tools/asph-analyze" energy log.smooth --part f_dsl --part f_dsb --period auto
   echo "== reading paper-numbers: literal, K = K_x, the paper's load per particle (284 nN, 10 um)"
   $py "$repo/tools/asph-analyze" friction log.paper-numbers
   $py "$repo/tools/asph-analyze" energy log.paper-numbers --part f_dsl --part f_dsb
