@@ -127,9 +127,10 @@ install(PROGRAMS tools/asph-build tools/asph-sweep tools/asph-analyze tools/asph
 install(DIRECTORY tools/asphtribo_tools DESTINATION ${ASPHTRIBO_PYTHON_INSTALL_DIR}
         PATTERN __pycache__ EXCLUDE)
 install(DIRECTORY potentials/ DESTINATION ${CMAKE_INSTALL_DATADIR}/asphtribo/potentials)
-install(DIRECTORY doc/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# README.md links doc/...: keep that layout under the doc folder
+install(DIRECTORY doc DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/asphtribo/examples)
-install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md LICENSE CITATION.cff CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # ---------------------------------------------------------------- tests
 if(ASPHTRIBO_ENABLE_TESTS)
