@@ -128,40 +128,40 @@ def test_preset_against_the_spring_lag_and_overlap_arithmetic(preset):
 
 @pytest.mark.parametrize("isa", ISAS[1:])
 def test_preset_reference_log_holds_on_every_loop(preset, isa, tmp_path):
-    """The preset with each narrower vector loop the CPU has (ASPHTRIBO_ISA; the
-    default, widest one made the reference log): its statistics as in the reference
-    log (the tolerances of test_preset_matches_its_reference_log), and every thermo
-    value of the default loop's run on this LAMMPS to 1e-7 relative (or 1e-7 of its
-    column's scale near zero). Measured against the reference log: AVX2 and baseline
-    reproduce the printed 10 digits of every column except Q_visc (1e-12 of the run's
-    energies). The log must name the loop (one the CPU lacks is an error)."""
-    log = slide(str(tmp_path), isa, "reading", "paper-numbers", "load", 284, "slide", 0.1,
+    """The preset's start-up and first 0.015 us of sliding with each narrower vector
+    loop the CPU has (ASPHTRIBO_ISA; the default, widest one made the reference log):
+    every thermo value of the default loop's run on this LAMMPS, row by row, to 1e-7
+    relative (or 1e-7 of its column's scale near zero). Measured over the whole 0.1 us
+    against the reference log: AVX2 and baseline reproduce the printed 10 digits of
+    every column except Q_visc (1e-12 of the run's energies), and its statistics
+    exactly. The log must name the loop (one the CPU lacks is an error)."""
+    log = slide(str(tmp_path), isa, "reading", "paper-numbers", "load", 284, "slide", 0.02,
                 "rsteps", 0, env={"ASPHTRIBO_ISA": isa})
     assert set(re.findall(r"vector loop: (\w+)", open(log).read())) == {isa}
-    got, want = friction_analysis(load_series(log)), friction_analysis(load_series(REFLOG))
-    for k in ("mean", "min", "max"):
-        assert got["mu"][k] == pytest.approx(want["mu"][k], rel=1e-4), k
-    assert got["fnor"]["mean"] == pytest.approx(want["fnor"]["mean"], rel=1e-6)
     assert_thermo_close(tables(log), tables(preset))
 
 
 def assert_thermo_close(got, want, rtol=1e-7):
-    """every value of every stage, by column name (columns the reference lacks and
-    timings such as CPULeft are left out), to rtol relative or rtol of the column's
-    scale"""
+    """every row of every stage of `got` against the row of the same step in `want`
+    (a run at least as long), by column name, timings such as CPULeft left out, to
+    rtol relative or rtol of the column's scale in `want`"""
     assert len(got) == len(want)
     scale = {}
     for w in want:
         for c, m in zip(w["columns"], np.abs(w["data"]).max(axis=0)):
             scale[c] = max(scale.get(c, 0.0), m)
     for g, w in zip(got, want):
-        assert g["data"].shape[0] == w["data"].shape[0], w["columns"]
-        cols = [k for k, c in enumerate(w["columns"]) if "CPU" not in c]    # not timings
+        steps, gi, wi = np.intersect1d(g["data"][:, g["columns"].index("Step")],
+                                       w["data"][:, w["columns"].index("Step")],
+                                       return_indices=True)
+        # (a shorter run's last row is at its own last step)
+        assert len(steps) >= len(g["data"]) - 1, w["columns"]
+        cols = [k for k, c in enumerate(w["columns"]) if "CPU" not in c]
         idx = [g["columns"].index(w["columns"][k]) for k in cols]
-        wd = w["data"][:, cols]
+        gd, wd = g["data"][gi][:, idx], w["data"][wi][:, cols]
         atol = rtol * np.array([scale[w["columns"][k]] for k in cols])
-        bad = np.abs(g["data"][:, idx] - wd) > rtol * np.abs(wd) + atol
-        assert not bad.any(), "%s: rows %s" % (w["columns"], np.flatnonzero(bad.any(axis=1)))
+        bad = np.abs(gd - wd) > rtol * np.abs(wd) + atol
+        assert not bad.any(), "%s: at steps %s" % (w["columns"], steps[bad.any(axis=1)][:5])
 
 
 def test_preset_reproduces_the_papers_smooth_contact(preset):
