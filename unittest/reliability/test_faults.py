@@ -82,7 +82,17 @@ for target in {ids!r}:
         {stmt}
 if nprocs > 1 and {TARGET[np_]} in {ids!r}:
     assert (me == nprocs - 1) == ({TARGET[np_]} in owned), "atom {TARGET[np_]} not on rank 1"
-lmp.command("{run}")
+try:
+    lmp.command("{run}")
+except Exception as e:
+    # LAMMPS 2022+ throws where 2021 calls MPI_Abort: the failing rank (only it knows,
+    # and only it has the message) prints it and ends the job the way lmp does, by
+    # leaving without MPI_Finalize, which makes mpirun stop the other ranks
+    if nprocs > 1:
+        import os
+        print(str(e).rstrip(), flush=True)
+        os._exit(1)
+    raise
 n = lmp.extract_fix("int", 0, 1, 3)
 if me == 0:
     print("faults:", n)
