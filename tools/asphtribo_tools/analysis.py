@@ -78,7 +78,9 @@ DEFAULT_COLUMNS = {
     "mu": ["mu", "v_mu", "v_mu_cof", "mu_cof", "c_fric[3]", "c_friction[3]",
            "c_tribo[3]"],
 }
-G_COLUMN_RE = re.compile(r"(?i)(?:^|[_\[])g_?([1-3])_?([1-3])\]?$")
+# a G_ij column: a name ending in G11, G_12, g33, G[2][3] after the start, _ or [, or
+# in a capital G after a lower-case letter (v_mG11); not words like flag12
+G_COLUMN_RE = re.compile(r"(?:(?:^|[_\[])[gG]|(?<=[a-z])G)_?\[?([1-3])\]?_?\[?([1-3])\]?$")
 
 _NUM_RE = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(nan|inf)$", re.I)
 

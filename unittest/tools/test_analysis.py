@@ -363,3 +363,15 @@ def test_period_cli(tmp_path):
     assert out.returncode == 0, out.stderr
     r = json.loads(out.stdout)
     assert r["period"]["n_periods"] == 2 and r["mu"]["mean"] == pytest.approx(0.1, abs=1e-4)
+
+
+def test_g_columns_by_name():
+    """the G_ij columns asph-plot gtensor takes by default: names ending in G11, G_12,
+    g33, G[2][3], the orientations example's v_mG11; not other columns or words"""
+    taken = {"v_mG11": (1, 1), "v_G11": (1, 1), "G_12": (1, 2), "g33": (3, 3),
+             "G23": (2, 3), "v_g_1_2": (1, 2), "cG[2][3]": (2, 3)}
+    for name, ij in taken.items():
+        m = A.G_COLUMN_RE.search(name)
+        assert m and (int(m.group(1)), int(m.group(2))) == ij, name
+    for name in ("c_g[1]", "c_gm[1]", "c_gm[12]", "c_fric[3]", "Step", "flag12", "gm11"):
+        assert not A.G_COLUMN_RE.search(name), name
