@@ -268,12 +268,11 @@ namespace pairkernel {
 #define ASPHTRIBO_HAVE_X86_CLONES 1
     ASPHTRIBO_LOOP_FN(loop_avx2, __attribute__((target("avx2,fma"))), double, 1, true)
     ASPHTRIBO_LOOP_FN(loop_avx2_mixed, __attribute__((target("avx2,fma"))), float, 1, true)
-    // (a branch per pass: 1.05x faster than PICK here at 16 um, the same at 8 um)
+    // (a branch per pass here, not PICK: faster on AVX-512, doc/performance.md section 5)
     ASPHTRIBO_LOOP_FN(loop_avx512, __attribute__((target("avx512f,avx2,fma"))), double, 1, false)
-    // float on AVX-512: two i atoms per pass, 16 lanes, one zmm (the one-atom, 8-lane
-    // float loop built for AVX-512 ran 1.4x slower than the AVX2 one, doc/performance.md);
-    // a branch per pass here too (1.01-1.02x at 8 um, 1.03-1.05x at 16 um against PICK,
-    // with the float partial sums)
+    // float on AVX-512: two i atoms per pass, 16 lanes, one zmm (a one-atom, 8-lane
+    // float loop leaves half of each register empty); a branch per pass here too
+    // (doc/performance.md sections 5 and 6)
     ASPHTRIBO_LOOP_FN(loop_avx512_mixed, __attribute__((target("avx512f,avx2,fma"))), float, 2,
                       false)
 #endif

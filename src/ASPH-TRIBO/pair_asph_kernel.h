@@ -136,9 +136,8 @@ namespace pairkernel {
   // p, with its value hidden from the optimiser. Given the pass loop's j bases this way,
   // GCC addresses every field and sum of a pass as base + constant; otherwise it hoists
   // the 40-odd addresses out of the pass loop, has too few registers to hold them and
-  // reloads them from the stack in every pass (53 against 10 integer loads per AVX-512
-  // pass; loop bench: double 1.04-1.12x, mixed 1.01-1.03x). An empty asm with a
-  // register operand: GCC and Clang, any target.
+  // reloads them from the stack in every pass (doc/performance.md, section 5). An empty
+  // asm with a register operand: GCC and Clang, any target.
   template <typename Q> inline Q *opaque(Q *p)
   {
     asm("" : "+r"(p));
@@ -196,9 +195,8 @@ namespace pairkernel {
     for (int k = 0; k < 3; ++k)
       for (int l = 0; l < P; ++l) lsum[k][l] = 0.0;
     // the lane count as a constant: GCC 12 vectorises the lane loop of every instance
-    // (one zmm per field on AVX-512; two ymm, which it interleaves, on AVX2: 1.13x against
-    // the count read from memory, which an older form of this loop needed to stop GCC
-    // from unrolling it completely first; doc/performance.md section 5)
+    // (one zmm per field on AVX-512; two ymm, which it interleaves, on AVX2;
+    // doc/performance.md section 5)
     constexpr int nl = P;
 
     // R > 1: the i fields of each pass, the j cluster's fields and its j sums, by lane
@@ -252,8 +250,8 @@ namespace pairkernel {
         const double *__restrict pb = s.cdata + (std::size_t) B * NF * W;
         const T *__restrict pbt = tdata + (std::size_t) B * NF * W;
         double *__restrict ab = acc + (std::size_t) B * NACC * W;
-        // R > 1: the next j cluster's T block and x, which its copies below read first
-        // (loop bench 1.01-1.03x)
+        // R > 1: prefetch the next j cluster's T block and x, which its copies below
+        // read first
         if constexpr (R > 1)
           if (q + 1 < qe) {
             const int Bn = s.jc[q + 1];
@@ -268,11 +266,10 @@ namespace pairkernel {
         const bool rule = NEWTON && s.jrule[q];    // the per-lane rule for ghosts
         const double wcount = (NEWTON || !ghost) ? 2.0 : 1.0;
         if constexpr (R > 1) {
-          // (copies a field at a time: as element loops GCC unrolled them into scalar
-          // moves; as dst[l] = src[l % W] it made gathers; a vector shuffle of the W
-          // lanes into 2W was no faster than two copies. Only the double j sums that the
-          // passes write, force and virial, are zeroed and folded. The copies, zeroing
-          // and folds were 30 % of the AVX-512 float loop's time at 16 um before)
+          // (copies a field at a time, by memcpy: GCC turns element loops into scalar
+          // moves and dst[l] = src[l % W] into gathers. Only the double j sums that the
+          // passes write, force and virial, are zeroed and folded: these copies, zeroing
+          // and folds are a large share of this loop's time, doc/performance.md sec. 6)
           for (int f = 0; f < NF; ++f)
             for (int h = 0; h < R; ++h) std::memcpy(&jexp[f][h * W], pbt + f * W, sizeof(T) * W);
           for (int k = 0; k < 3; ++k)
@@ -300,12 +297,12 @@ namespace pairkernel {
         // the passes to run: those whose i atoms some lane of B can reach (B's bounding
         // box is this step's) and, under the ghost rule, that do not lie above all of B
         // in x. PICK: the W atoms of A tested at once, without branches, and the set bits
-        // run in turn (AVX2 1.09x); otherwise a test and a branch per pass (the AVX-512
-        // loops: 1.03-1.05x faster so at 16 um; bench/loop_bench.py)
+        // run in turn; otherwise a test and a branch per pass (which each loop uses:
+        // the faster one, doc/performance.md section 5)
         const double *bx = s.cbox + (std::size_t) 6 * B;
         unsigned run = 0;
         if constexpr (PICK) {
-          // (B's box in locals: read through bx, the lane loop ran 1.05x slower on AVX2)
+          // (B's box in locals: read through bx, GCC reloads it in the lane loop)
           const double bb[6] = {bx[0], bx[1], bx[2], bx[3], bx[4], bx[5]};
           alignas(64) double reach[W];
 #pragma omp simd
@@ -345,7 +342,7 @@ namespace pairkernel {
             qrun |= 1u << a;
           } else
             ibq = &ib[ADRHO][0];
-          // the j cluster's bases, opaque (see opaque()): 1.04-1.12x in double
+          // the j cluster's bases, opaque (see opaque())
           const T *__restrict jsl = opaque(jsrc);
           const double *__restrict jxl = opaque(jx);
           double *__restrict jdl = opaque(jdst);
