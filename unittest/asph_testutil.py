@@ -196,3 +196,28 @@ def run_smooth_example(workdir, args=(), np=1, inp="in.smooth", log="log.run", t
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:] + \
         (open(path).read()[-3000:] if os.path.exists(path) else "")
     return path
+
+
+# two runs' thermo tables (lists of asphtribo_tools.analysis.read_log tables) compared
+def assert_thermo_close(got, want, rtol=1e-7):
+    """every row of every stage of `got` against the row of the same step in `want`
+    (a run at least as long), by column name, timings such as CPULeft left out, to
+    rtol relative or rtol of the column's scale in `want`"""
+    import numpy as np
+    assert len(got) == len(want)
+    scale = {}
+    for w in want:
+        for c, m in zip(w["columns"], np.abs(w["data"]).max(axis=0)):
+            scale[c] = max(scale.get(c, 0.0), m)
+    for g, w in zip(got, want):
+        steps, gi, wi = np.intersect1d(g["data"][:, g["columns"].index("Step")],
+                                       w["data"][:, w["columns"].index("Step")],
+                                       return_indices=True)
+        # (a shorter run's last row is at its own last step)
+        assert len(steps) >= len(g["data"]) - 1, w["columns"]
+        cols = [k for k, c in enumerate(w["columns"]) if "CPU" not in c]
+        idx = [g["columns"].index(w["columns"][k]) for k in cols]
+        gd, wd = g["data"][gi][:, idx], w["data"][wi][:, cols]
+        atol = rtol * np.array([scale[w["columns"][k]] for k in cols])
+        bad = np.abs(gd - wd) > rtol * np.abs(wd) + atol
+        assert not bad.any(), "%s: at steps %s" % (w["columns"], steps[bad.any(axis=1)][:5])

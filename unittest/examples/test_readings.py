@@ -16,7 +16,7 @@ import sys
 import numpy as np
 import pytest
 
-from asph_testutil import ISAS, SOURCE, run_smooth_example
+from asph_testutil import ISAS, SOURCE, assert_thermo_close, run_smooth_example
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = SOURCE or os.path.dirname(os.path.dirname(HERE))
@@ -139,29 +139,6 @@ def test_preset_reference_log_holds_on_every_loop(preset, isa, tmp_path):
                 "rsteps", 0, env={"ASPHTRIBO_ISA": isa})
     assert set(re.findall(r"vector loop: (\w+)", open(log).read())) == {isa}
     assert_thermo_close(tables(log), tables(preset))
-
-
-def assert_thermo_close(got, want, rtol=1e-7):
-    """every row of every stage of `got` against the row of the same step in `want`
-    (a run at least as long), by column name, timings such as CPULeft left out, to
-    rtol relative or rtol of the column's scale in `want`"""
-    assert len(got) == len(want)
-    scale = {}
-    for w in want:
-        for c, m in zip(w["columns"], np.abs(w["data"]).max(axis=0)):
-            scale[c] = max(scale.get(c, 0.0), m)
-    for g, w in zip(got, want):
-        steps, gi, wi = np.intersect1d(g["data"][:, g["columns"].index("Step")],
-                                       w["data"][:, w["columns"].index("Step")],
-                                       return_indices=True)
-        # (a shorter run's last row is at its own last step)
-        assert len(steps) >= len(g["data"]) - 1, w["columns"]
-        cols = [k for k, c in enumerate(w["columns"]) if "CPU" not in c]
-        idx = [g["columns"].index(w["columns"][k]) for k in cols]
-        gd, wd = g["data"][gi][:, idx], w["data"][wi][:, cols]
-        atol = rtol * np.array([scale[w["columns"][k]] for k in cols])
-        bad = np.abs(gd - wd) > rtol * np.abs(wd) + atol
-        assert not bad.any(), "%s: at steps %s" % (w["columns"], steps[bad.any(axis=1)][:5])
 
 
 def test_preset_reproduces_the_papers_smooth_contact(preset):

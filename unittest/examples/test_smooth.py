@@ -37,7 +37,8 @@ import sys
 import numpy as np
 import pytest
 
-from asph_testutil import ISAS, PYTHON, SOURCE, clean_env, run_smooth_example
+from asph_testutil import (ISAS, PYTHON, SOURCE, assert_thermo_close, clean_env,
+                           run_smooth_example)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = SOURCE or os.path.dirname(os.path.dirname(HERE))
@@ -188,20 +189,4 @@ def test_reference_holds_on_every_loop(run, isa, tmp_path):
     log = run_smooth_example(str(tmp_path), ("slide", 0.05, "rsteps", 0), np=NP,
                              log="log.smooth", env={"ASPHTRIBO_ISA": isa})
     assert set(re.findall(r"vector loop: (\w+)", open(log).read())) == {isa}
-    got, want = tables(log), tables(run)
-    assert len(got) == len(want)
-    scale = {}
-    for w in want:
-        for c, m in zip(w["columns"], np.abs(w["data"]).max(axis=0)):
-            scale[c] = max(scale.get(c, 0.0), m)
-    for g, w in zip(got, want):
-        steps, gi, wi = np.intersect1d(g["data"][:, g["columns"].index("Step")], w["data"][:, 0],
-                                       return_indices=True)
-        # (the shorter run's last row is at its own last step)
-        assert len(steps) >= len(g["data"]) - 1, "rows at steps the reference lacks"
-        cols = [k for k, c in enumerate(w["columns"]) if "CPU" not in c]    # not timings
-        idx = [g["columns"].index(w["columns"][k]) for k in cols]
-        gd, wd = g["data"][gi][:, idx], w["data"][wi][:, cols]
-        atol = 1e-7 * np.array([scale[w["columns"][k]] for k in cols])
-        bad = np.abs(gd - wd) > 1e-7 * np.abs(wd) + atol
-        assert not bad.any(), "%s at steps %s" % (w["columns"], steps[bad.any(axis=1)][:5])
+    assert_thermo_close(tables(log), tables(run))
