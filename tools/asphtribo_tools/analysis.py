@@ -692,6 +692,17 @@ def _period_args(p, signal):
                    help="column whose oscillation --period auto detects")
 
 
+def _window_args(p, signal):
+    """the steady window: the transient skipped, the log table, whole periods of `signal`"""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--skip-distance", type=float,
+                   help="transient: the first this many um of sliding")
+    g.add_argument("--skip-fraction", type=float, default=0.2,
+                   help="transient: this fraction of the sliding distance (default 0.2)")
+    p.add_argument("--run", default="last",
+                   help="log tables: last (default), all, or a table index")
+    _period_args(p, signal)
+
 def _friction_args(p):
     p.add_argument("--time", help="time column (default: Time)")
     p.add_argument("--step", help="step column, with --dt when there is no time column")
@@ -706,19 +717,12 @@ def _friction_args(p):
     p.add_argument("-V", "--velocity", type=float, default=50.0, dest="V",
                    help="sliding speed, m/s = um/us (default 50)")
     p.add_argument("--t0", type=float, help="time sliding starts, us (default: first row)")
-    g = p.add_mutually_exclusive_group()
-    g.add_argument("--skip-distance", type=float,
-                   help="transient: the first this many um of sliding")
-    g.add_argument("--skip-fraction", type=float, default=0.2,
-                   help="transient: this fraction of the sliding distance (default 0.2)")
     g2 = p.add_mutually_exclusive_group()
     g2.add_argument("--reversal", type=float,
                     help="stick/slip reversal threshold h, force units")
     g2.add_argument("--reversal-frac", type=float, default=0.2,
                     help="h as a fraction of P95-P5 of F_fri in the window (default 0.2)")
-    p.add_argument("--run", default="last",
-                   help="log tables: last (default), all, or a table index")
-    _period_args(p, "mu")
+    _window_args(p, "mu")
 
 
 def _friction_kw(a):
@@ -765,14 +769,7 @@ def main(argv=None):
     e.add_argument("-V", "--velocity", type=float, default=50.0, dest="V",
                    help="sliding speed, m/s = um/us (default 50)")
     e.add_argument("--t0", type=float, help="time sliding starts, us (default: first row)")
-    ge = e.add_mutually_exclusive_group()
-    ge.add_argument("--skip-distance", type=float,
-                    help="transient: the first this many um of sliding")
-    ge.add_argument("--skip-fraction", type=float, default=0.2,
-                    help="transient: this fraction of the sliding distance (default 0.2)")
-    e.add_argument("--run", default="last",
-                   help="log tables: last (default), all, or a table index")
-    _period_args(e, "U_con (PREFIX[7])")
+    _window_args(e, "U_con (PREFIX[7])")
     e.add_argument("--json", action="store_true", help="print the results as JSON")
     q = sub.add_parser("fit", help="linear fit y = slope x + intercept over a sweep CSV")
     q.add_argument("file", help="sweep CSV (asph-sweep) or any CSV")

@@ -26,6 +26,19 @@ def min_image(d, L):
     return d - L * np.round(d / L)
 
 
+def assert_near_particles_in_contact_layers(s, sub, sl):
+    """every particle within r_cut of the other body is in its body's contact layer
+    (types 2 and 5); sub, sl: the substrate's and the slider's positions"""
+    (xlo, xhi), (ylo, yhi), _ = s.box
+    dx = min_image(sub[:, None, 0] - sl[None, :, 0], xhi - xlo)
+    dy = min_image(sub[:, None, 1] - sl[None, :, 1], yhi - ylo)
+    dz = sub[:, None, 2] - sl[None, :, 2]
+    near = np.sqrt(dx ** 2 + dy ** 2 + dz ** 2) <= B.R_CUT + 1e-9
+    t_sub, t_sl = s.types[s.types <= 3], s.types[s.types >= 4]
+    assert near.any()
+    assert np.all(t_sub[near.any(axis=1)] == 2)
+    assert np.all(t_sl[near.any(axis=0)] == 5)
+
 def test_cell_holds_one_particle_of_the_right_density():
     assert B.cell_volume() == pytest.approx(0.7374 * 0.7374 * 0.7373, rel=1e-12)
     assert B.MASS / B.cell_volume() == pytest.approx(2.648, rel=1e-3)   # 2.6465
@@ -135,16 +148,7 @@ def test_sinusoidal_contact_amplitude_wavelength_and_contact_layers(n_am, n_wl):
         zl = sl[np.isclose(sl[:, 1], y), 2].min()
         zt = sub[np.isclose(sub[:, 1], y), 2].max()
         assert zl - zt == pytest.approx(C, abs=1e-9)
-    # every particle within r_cut of the other body is in its body's contact layer
-    (xlo, xhi), (ylo, yhi), _ = s.box
-    dx = min_image(sub[:, None, 0] - sl[None, :, 0], xhi - xlo)
-    dy = min_image(sub[:, None, 1] - sl[None, :, 1], yhi - ylo)
-    dz = sub[:, None, 2] - sl[None, :, 2]
-    near = np.sqrt(dx ** 2 + dy ** 2 + dz ** 2) <= B.R_CUT + 1e-9
-    t_sub, t_sl = s.types[s.types <= 3], s.types[s.types >= 4]
-    assert near.any()
-    assert np.all(t_sub[near.any(axis=1)] == 2)
-    assert np.all(t_sl[near.any(axis=0)] == 5)
+    assert_near_particles_in_contact_layers(s, sub, sl)
     assert np.all(s.x[s.types == 3, 2] == 0.0)
 
 
@@ -308,15 +312,7 @@ def test_wave_along_x_follows_the_sinusoid_and_is_conformal(n_am, n_wl):
     assert np.ptp([max(v) for v in lcol.values()]) == 0.0
     assert min(len(v) for v in lcol.values()) == nzl
     assert s.count(4, 5) == sum(len(v) for v in lcol.values())
-    # every particle within r_cut of the other body is in its body's contact layer
-    (xlo, xhi), (ylo, yhi), _ = s.box
-    dx = min_image(sub[:, None, 0] - sl[None, :, 0], xhi - xlo)
-    dy = min_image(sub[:, None, 1] - sl[None, :, 1], yhi - ylo)
-    dz = sub[:, None, 2] - sl[None, :, 2]
-    near = np.sqrt(dx ** 2 + dy ** 2 + dz ** 2) <= B.R_CUT + 1e-9
-    t_sub, t_sl = s.types[s.types <= 3], s.types[s.types >= 4]
-    assert near.any()
-    assert np.all(t_sub[near.any(axis=1)] == 2) and np.all(t_sl[near.any(axis=0)] == 5)
+    assert_near_particles_in_contact_layers(s, sub, sl)
 
 
 def test_wave_axis_x_periodicity_and_the_default_y(tmp_path):
