@@ -8,16 +8,21 @@
 #           isolated block runs FACTOR x 10000 steps (100: about 12 min).
 #   NP      MPI ranks (default 1; >1 runs under mpirun)
 #   OUTDIR  work directory (default /tmp/asph-soak-$USER); logs, RSS samples and
-#           restart files stay there
+#           restart files stay there. Run again with the same OUTDIR after an
+#           interruption (a stopped machine, a killed job) and the smooth run goes on
+#           from its newest restart file (examples/common/in.resume) as a new segment
+#           (soak.part2.log, ...); a finished part is not run again.
 #   env     LMP_ASPH (default: build/lmp_asph of this tree if it exists, else
 #           lmp_asph on PATH), MPIRUN (default mpirun), SAMPLE (RSS sample
-#           interval in seconds, default 2), ONLY (smooth or block: run one of them)
+#           interval in seconds, default 2), ONLY (smooth or block: run one of them),
+#           RSTEPS (restart interval of the smooth run, steps, default 5000)
 #
 # Two runs, each checked at the end (exit status 1 if a check fails):
 #   1. examples/smooth (all its stages, periodic restart files on), FACTOR x its
 #      sliding length: exit status 0, no ERROR, no fix asph fault or warning, every
 #      thermo value finite, the resident memory (VmRSS of rank 0, sampled) flat:
-#      growth after the first 20 % of the run below 2 MB + 2 %.
+#      growth after the first 20 % of the run below 2 MB + 2 % (in each segment of
+#      a continued run), the sliding finished.
 #   2. an isolated ASPH solid (periodic 6^3 block, pair asph + fix asph, random
 #      velocities, no external force, nothing held): total momentum drift, relative
 #      to the largest sum |m v| of the run, below 1e-15 per step (round-off of the
@@ -36,36 +41,57 @@ SAMPLE=${SAMPLE:-2}
 PY=/usr/bin/python3
 [ -x $PY ] || PY=python3
 
+RSTEPS=${RSTEPS:-5000}
 mkdir -p "$OUT/smooth" "$OUT/block"
 cp "$SRC"/examples/smooth/in.smooth "$SRC"/examples/smooth/smooth-small.* "$OUT/smooth/"
 
-launch() {    # dir, log, args...: run lmp_asph in dir, sample rank 0's RSS
+launch() {    # dir, log, args...: run lmp_asph in dir, sample rank 0's RSS to log.rss
   local dir=$1 log=$2; shift 2
   local pre=()
   [ "$NP" -gt 1 ] && pre=("$MPIRUN" --allow-run-as-root --oversubscribe -np "$NP")
   (cd "$dir" && exec "${pre[@]}" "$LMP_ASPH" "$@" -log "$log" > "$log.screen" 2>&1) &
   local pid=$! t0=$SECONDS lpid
-  : > "$dir/rss.txt"
+  : > "$dir/$log.rss"
   while kill -0 $pid 2> /dev/null; do
     # rank 0: the lmp_asph process itself (exec), or mpirun's oldest lmp_asph child
     lpid=$pid
     [ "$NP" -gt 1 ] && lpid=$(pgrep -o -P $pid -x lmp_asph 2> /dev/null || true)
     if [ -n "$lpid" ] && [ -r /proc/$lpid/status ]; then
-      echo "$((SECONDS - t0)) $(awk '/VmRSS/ {print $2}' /proc/$lpid/status)" >> "$dir/rss.txt"
+      echo "$((SECONDS - t0)) $(awk '/VmRSS/ {print $2}' /proc/$lpid/status)" >> "$dir/$log.rss"
     fi
     sleep "$SAMPLE"
   done
   wait $pid
-  echo $? > "$dir/rc"
+  echo $? > "$dir/$log.rc"
+  echo $((SECONDS - t0)) > "$dir/$log.time"
 }
 
-SLIDE=$($PY -c "print(0.4 * $FACTOR)")
+SLIDE=$($PY -c "print('%g' % (0.4 * $FACTOR))")
 echo "soak: $LMP_ASPH, $NP rank(s), smooth sliding $SLIDE us ($FACTOR x default), in $OUT"
 ONLY=${ONLY:-}
-T0=$SECONDS
-[ "$ONLY" != block ] && launch "$OUT/smooth" soak.log -in in.smooth -var slide "$SLIDE" -var every 200 \
-  -var rsteps 5000 -var pot "$SRC/potentials/SiO2_alpha.asph"
-T1=$SECONDS
+COMMON=("-var" "common" "$SRC/examples/common" "-var" "pot" "$SRC/potentials/SiO2_alpha.asph")
+SM=$OUT/smooth
+segments() { ls "$SM"/soak.log "$SM"/soak.part*.log 2> /dev/null | sort -V; }
+finished() { [ -f "$1.rc" ] && [ "$(cat "$1.rc")" = 0 ] && grep -q "^sliding: t = " "$1"; }
+if [ "$ONLY" != block ]; then
+  last=$(segments | tail -1)
+  if [ -z "$last" ]; then
+    launch "$SM" soak.log -in in.smooth -var slide "$SLIDE" -var every 200 \
+      -var rsteps "$RSTEPS" -var rname soak "${COMMON[@]}"
+  elif finished "$last"; then
+    echo "soak: the smooth run is finished ($(basename "$last")); not run again"
+  else
+    restart=$(ls "$SM"/soak.*.restart 2> /dev/null | sort -V | tail -1)
+    if [ -z "$restart" ]; then
+      echo "soak: $SM holds an unfinished run without a restart file; remove $OUT to start again" >&2
+      exit 2
+    fi
+    k=$(( $(segments | wc -l) + 1 ))
+    echo "soak: continuing the smooth run from $(basename "$restart") as soak.part$k.log"
+    launch "$SM" "soak.part$k.log" -in "$SRC/examples/common/in.resume" -var restart "$(basename "$restart")" \
+      -var slide "$SLIDE" -var every 200 -var rsteps "$RSTEPS" -var rname soak "${COMMON[@]}"
+  fi
+fi
 
 NBLOCK=$($PY -c "print(int($FACTOR * 10000))")
 cat > "$OUT/block/in.block" << EOF
@@ -98,12 +124,17 @@ thermo_modify format float %.17g norm no
 thermo 1000
 run $NBLOCK
 EOF
-[ "$ONLY" != smooth ] && launch "$OUT/block" block.log -in in.block
-T2=$SECONDS
+if [ "$ONLY" != smooth ]; then
+  if [ -f "$OUT/block/block.log.rc" ] && [ "$(cat "$OUT/block/block.log.rc")" = 0 ]; then
+    echo "soak: the block run is finished; not run again"
+  else
+    launch "$OUT/block" block.log -in in.block
+  fi
+fi
 
-$PY - "$OUT" "$((T1 - T0))" "$((T2 - T1))" "$ONLY" << 'EOF'
-import math, re, sys
-out, t_smooth, t_block, only = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+$PY - "$OUT" "$ONLY" << 'EOF'
+import glob, math, os, re, sys
+out, only = sys.argv[1], sys.argv[2]
 ok = True
 
 def fail(msg):
@@ -125,42 +156,56 @@ def thermo_rows(text):
             head = None
     return rows
 
-def rss_check(d):
-    s = [tuple(map(float, l.split())) for l in open(f"{d}/rss.txt") if len(l.split()) == 2]
+def rss_check(path):
+    s = [tuple(map(float, l.split())) for l in open(path) if len(l.split()) == 2]
+    name = os.path.basename(path)
     if len(s) < 5:
-        print(f"  rss: only {len(s)} samples (run too short to judge)")
+        print(f"  {name}: only {len(s)} samples (too short to judge)")
         return
     k = max(1, len(s) // 5)
     base, last, peak = s[k][1], s[-1][1], max(v for _, v in s[k:])
     grow = peak - base
-    print(f"  rss: {len(s)} samples over {s[-1][0]:.0f} s; at 20 %: {base / 1024:.1f} MB, "
+    print(f"  {name}: {len(s)} samples over {s[-1][0]:.0f} s; at 20 %: {base / 1024:.1f} MB, "
           f"end {last / 1024:.1f} MB, peak after 20 %: {peak / 1024:.1f} MB "
           f"(growth {grow:.0f} kB)")
     if grow > 2048 + 0.02 * base:
-        fail(f"memory grows by {grow:.0f} kB")
+        fail(f"memory grows by {grow:.0f} kB in {name}")
 
-for name, t in (("smooth", t_smooth), ("block", t_block)):
+def segment_logs(d, first):
+    """the run's logs in order: first, then first's continuations (soak.part2.log, ...)"""
+    parts = glob.glob(f"{d}/{first[:-4]}.part*.log")
+    parts.sort(key=lambda p: int(re.search(r"part(\d+)\.log$", p).group(1)))
+    return [f"{d}/{first}"] + parts
+
+for name, first in (("smooth", "soak.log"), ("block", "block.log")):
     if only and name != only:
         continue
     d = f"{out}/{name}"
-    print(f"{name}: {t} s")
-    rc = int(open(f"{d}/rc").read())
-    text = open(f"{d}/{'soak' if name == 'smooth' else 'block'}.log").read()
-    screen = open(f"{d}/{'soak' if name == 'smooth' else 'block'}.log.screen").read()
+    logs = segment_logs(d, first)
+    times = [int(open(f"{l}.time").read()) if os.path.exists(f"{l}.time") else None for l in logs]
+    print(f"{name}: {len(logs)} segment(s), "
+          + ", ".join(f"{os.path.basename(l)} {t} s" if t is not None else
+                      f"{os.path.basename(l)} interrupted" for l, t in zip(logs, times)))
+    rc = int(open(f"{logs[-1]}.rc").read()) if os.path.exists(f"{logs[-1]}.rc") else None
     if rc != 0:
-        fail(f"exit status {rc}")
-    for bad in ("ERROR", "WARNING: fix asph", "Segmentation", "Lost atoms"):
-        if bad in text or bad in screen:
-            fail(f"{bad!r} in the output")
-    rows = thermo_rows(text)
+        fail(f"exit status {rc} of {os.path.basename(logs[-1])}")
+    rows = []
+    for l in logs:
+        text = open(l).read()
+        screen = open(f"{l}.screen").read() if os.path.exists(f"{l}.screen") else ""
+        for bad in ("ERROR", "WARNING: fix asph", "Segmentation", "Lost atoms"):
+            if bad in text or bad in screen:
+                fail(f"{bad!r} in {os.path.basename(l)}")
+        rows += thermo_rows(text)
+        rss_check(f"{l}.rss")
     nonfinite = sum(1 for _, w in rows for v in w if not math.isfinite(float(v)))
     steps = rows[-1][1][0] if rows else "?"
     print(f"  {len(rows)} thermo rows, last step {steps}, non-finite values: {nonfinite}")
     if nonfinite:
         fail("non-finite thermo values")
     if name == "smooth":
-        m = re.findall(r"sliding: (\d+) steps, t = (\S+) us, V t = (\S+) um", text)
-        print("  " + (f"sliding {m[-1][0]} steps, t = {m[-1][1]} us, V t = {m[-1][2]} um" if m
+        m = re.findall(r"^sliding: t = (\S+) us, V t = (\S+) um", open(logs[-1]).read(), re.M)
+        print("  " + (f"sliding to t = {m[-1][0]} us, V t = {m[-1][1]} um" if m
                       else "no sliding summary"))
         if not m:
             fail("the sliding stage did not finish")
@@ -182,7 +227,6 @@ for name, t in (("smooth", t_smooth), ("block", t_block)):
                   f"(rel {abs(e1 - e0) / abs(e0):.3g}); faults counted: {p[-1][4]:.0f}")
             if drift > 1e-15 * nstep:
                 fail(f"momentum drift {drift:.3g} above 1e-15 per step")
-    rss_check(d)
 print("soak:", "PASS" if ok else "FAIL")
 sys.exit(0 if ok else 1)
 EOF
