@@ -169,36 +169,62 @@ void PairASPH::build_clusters()
 }
 
 /* ----------------------------------------------------------------------
-   one pass over the half list: f (eq. 2), drho (eq. 1), du (eq. 3), L (eq. 5)
+   the rates of one step: one pass over the cluster pairs gives f (eq. 2),
+   drho/dt (eq. 1), du/dt (eq. 3) and L (eq. 5); the owned atoms then get dS/dt
+   (eq. 14) and dG/dt (eq. 4-6) from their complete L.
 ------------------------------------------------------------------------- */
 
 void PairASPH::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  const int newton_pair = force->newton_pair;
   if (atom->nmax > nmax) grow_peratom();
-
-  double **x = atom->x, **f = atom->f, **vest = atom->vest;
-  double **gmat = atom->smd_data_9, **smat = atom->smd_stress;
-  double *rho = atom->rho, *u = atom->esph, *drho = atom->drho, *du = atom->desph;
-  double *mass = atom->mass;
-  int *type = atom->type;
 
   std::vector<double> semi_axis;
   if (diagnose) {
     semi_axis.assign(atom->ntypes + 1, 0.0);
     check_atoms(semi_axis.data());
   }
+  if (clusters_outdated()) build_clusters();
 
-  if (neighbor->ncalls != clist_ncalls || nlocal != clist_nlocal || nall != clist_nall)
-    build_clusters();
-  const pk::ClusterList &cl = *clist;
-
-  // per-atom tables, ghosts included: det G, c (eq. 12 text), sigma/rho^2 (eq. 13)
   const am::KernelParams kp = am::kernel_params(par.alpha_W, par.eta_cut);
+  fill_tables();
+  pack_atoms(kp.norm);
+  const pk::Setup ks = clist->setup(kp.alpha_W, kp.eta_cut, par.alpha_Pi, par.beta_Pi, par.eps,
+                                    cdata, cdataf, cutsq);
+
+  // the virial per pair is needed only without fdotr or per atom (pair asph keeps
+  // centroidstressflag = CENTROID_SAME, so the centroid virial is the per-atom one): the
+  // vector loop then also sums r (x) f into each atom, half per side, as ev_tally_xyz
+  const int need_virial = vflag_atom || (vflag_global && !vflag_fdotr);
+  grow_thread_buffers(nthreads, (size_t) clist->nclus * pk::NACC * pk::W);
+  std::vector<double> vpart(need_virial ? 6 * nthreads : 0, 0.0);
+  run_loop(ks, need_virial, vpart.data());
+  if (need_virial && vflag_global && !vflag_fdotr) tally_virial(vpart.data());
+
+  if (force->newton_pair) asphtribo::compat::reverse_comm_pair(comm, this);
+  tensor_rates();
+  if (vflag_fdotr) virial_fdotr_compute();
+
+  if (diagnose) {
+    report(semi_axis.data());
+    diagnose = 0;
+  }
+}
+
+// the cluster-pair list is rebuilt when LAMMPS re-neighboured or the atom counts changed
+bool PairASPH::clusters_outdated() const
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  return neighbor->ncalls != clist_ncalls || nlocal != clist_nlocal || nall != clist_nall;
+}
+
+// per-atom tables, ghosts included: det G, c (eq. 12 text), sigma/rho^2 (eq. 13); L = 0
+void PairASPH::fill_tables()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  double **gmat = atom->smd_data_9, **smat = atom->smd_stress;
+  const double *rho = atom->rho, *u = atom->esph;
+  const int *type = atom->type;
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(static) num_threads(nthreads)
 #endif
@@ -214,9 +240,18 @@ void PairASPH::compute(int eflag, int vflag)
     csound[i] = am::eos_sound_speed(par.h_cr, rho[i], p);
     pm::stress_over_rho2_sym6(p, smat[i], rho[i], sr[i]);
   }
-  // the cluster blocks of the pair loop (pair_asph_kernel.h), in float too for mixed
+}
+
+// the cluster blocks of the pair loop (pair_asph_kernel.h), in float too for precision
+// mixed; norm is the kernel's normalisation, W = norm det G exp(...)
+void PairASPH::pack_atoms(double norm)
+{
+  double **x = atom->x, **vest = atom->vest, **gmat = atom->smd_data_9;
+  const double *rho = atom->rho, *mass = atom->mass;
+  const int *type = atom->type;
   const int mixed = par.precision == pp::PRECISION_MIXED;
-  const size_t nblk = (size_t) cl.nclus * pk::NF * pk::W;
+  const int nclus = clist->nclus;
+  const size_t nblk = (size_t) nclus * pk::NF * pk::W;
   if (mixed && nblk > cdataf_size) {
     memory->sfree(cdataf);
     cdataf_size = nblk + nblk / 8;
@@ -225,39 +260,24 @@ void PairASPH::compute(int eflag, int vflag)
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(static) num_threads(nthreads)
 #endif
-  for (int c = 0; c < cl.nclus; ++c) {
+  for (int c = 0; c < nclus; ++c) {
     double *blk = cdata + (size_t) c * pk::NF * pk::W;
     pk::pack_cluster(*clist, c, blk, [&](double *b, int l, int i) {
-      pk::pack_atom(b, l, x[i], vest[i], gmat[i], kp.norm * detG[i], sr[i], csound[i], rho[i],
+      pk::pack_atom(b, l, x[i], vest[i], gmat[i], norm * detG[i], sr[i], csound[i], rho[i],
                     mass[type[i]]);
       return x[i];
     });
     if (mixed) pk::to_float_block(blk, cdataf + (size_t) c * pk::NF * pk::W);
   }
+}
 
-  const pk::Setup ks = cl.setup(kp.alpha_W, kp.eta_cut, par.alpha_Pi, par.beta_Pi, par.eps,
-                                cdata, cdataf, cutsq);
-
-  // the virial per pair is needed only without fdotr or per atom (pair asph keeps
-  // centroidstressflag = CENTROID_SAME, so the centroid virial is the per-atom one): the
-  // vector loop then also sums r (x) f into each atom, half per side, as ev_tally_xyz
-  const int need_virial = vflag_atom || (vflag_global && !vflag_fdotr);
-  const int nth = nthreads;
-  const size_t stride = (size_t) cl.nclus * pk::NACC * pk::W;
-  grow_thread_buffers(nth, stride);
-  const int nacc = need_virial ? pk::NACC : pk::AV;
-  // per-thread partial sums of the global virial (summed in thread order below)
-  std::vector<double> vpart(need_virial ? 6 * nth : 0, 0.0);
-
-  // the owned clusters in chunks dealt out round-robin: a fixed assignment, so a run
-  // with the same thread count repeats bit for bit (results differ from another thread
-  // count at round-off, like another rank count)
-  const int chunk = 4;
-  const int nchunk = (cl.nclocal + chunk - 1) / chunk;
-
+// the pair loop on every thread, each into its own accumulators, then their sum into
+// the atoms; the pair counts and the viscous heating of this rank's pairs
+void PairASPH::run_loop(const pk::Setup &ks, int need_virial, double *vpart)
+{
   double ncut = 0.0, nkernel = 0.0, qvisc = 0.0;
 #if defined(_OPENMP)
-#pragma omp parallel num_threads(nth) reduction(+ : ncut, nkernel, qvisc)
+#pragma omp parallel num_threads(nthreads) reduction(+ : ncut, nkernel, qvisc)
 #endif
   {
 #if defined(_OPENMP)
@@ -265,64 +285,100 @@ void PairASPH::compute(int eflag, int vflag)
 #else
     const int tid = 0;
 #endif
-    double *acc = tbuf + (size_t) tid * tbuf_stride;
-    // only the accumulators this loop writes need zeros
-    for (int c = 0; c < cl.nclus; ++c)
-      std::fill(acc + pk::acc_at(c, 0, 0), acc + pk::acc_at(c, nacc, 0), 0.0);
-    const int paper = par.visc == pp::VISC_PAPER;
-#if defined(_OPENMP)
-#pragma omp for schedule(static, 1) nowait
-#endif
-    for (int c = 0; c < nchunk; ++c) {
-      const int lo = c * chunk, hi = std::min(cl.nclocal, lo + chunk);
-      pk::Counts cnt = {0.0, 0.0, 0.0};
-      pk::run_cluster_loop(newton_pair, paper, need_virial, mixed, ks, lo, hi, acc, cnt);
-      ncut += cnt.cut;
-      nkernel += cnt.kernel;
-      qvisc += cnt.visc;
-    }
-    // reduction over the threads into the atoms, in thread order (deterministic); the
-    // thread's share of the global virial in a local (a shared array would put the
-    // threads' partial sums on one cache line)
-    double vsum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    pk::Counts cnt = {0.0, 0.0, 0.0};
+    loop_clusters(ks, need_virial, tbuf + (size_t) tid * tbuf_stride, cnt);
+    ncut += cnt.cut;
+    nkernel += cnt.kernel;
+    qvisc += cnt.visc;
 #if defined(_OPENMP)
 #pragma omp barrier
-#pragma omp for schedule(static)
 #endif
-    for (int c = 0; c < cl.nclus; ++c) {
-      for (int l = 0; l < cl.nvalid[c]; ++l) {
-        const int i = cl.perm[(size_t) c * pk::W + l];
-        for (int t = 0; t < nth; ++t) {
-          const double *b = tbuf + (size_t) t * tbuf_stride;
-          for (int a = 0; a < 3; ++a) f[i][a] += b[pk::acc_at(c, pk::AF + a, l)];
-          drho[i] += b[pk::acc_at(c, pk::ADRHO, l)];
-          du[i] += b[pk::acc_at(c, pk::ADU, l)];
-          for (int k = 0; k < 9; ++k) L[i][k] += b[pk::acc_at(c, pk::AL + k, l)];
-          if (!need_virial) continue;
-          for (int k = 0; k < 6; ++k) {
-            const double v = b[pk::acc_at(c, pk::AV + k, l)];
-            if (vflag_atom) vatom[i][k] += v;
-            vsum[k] += v;
-          }
-        }
-      }
-    }
-    if (need_virial)
-      for (int k = 0; k < 6; ++k) vpart[6 * tid + k] = vsum[k];
+    reduce_threads(need_virial, vpart + (need_virial ? 6 * tid : 0));
   }
-  // the global virial without fdotr: every pair's share, owned and ghost atoms alike
-  // (ev_tally_xyz's newton rule is in the j-side weight of the loop)
-  if (need_virial && vflag_global && !vflag_fdotr)
-    for (int t = 0; t < nth; ++t)
-      for (int k = 0; k < 6; ++k) virial[k] += vpart[6 * t + k];
   visc_power_local = qvisc;
   npairs_cut = ncut;
   npairs_kernel = nkernel;
+}
 
-  if (newton_pair) asphtribo::compat::reverse_comm_pair(comm, this);
+// this thread's share of the owned clusters (inside run_loop's parallel region), in
+// chunks dealt out round-robin: a fixed assignment, so a run with the same thread
+// count repeats bit for bit (results differ from another thread count at round-off,
+// like another rank count)
+void PairASPH::loop_clusters(const pk::Setup &ks, int need_virial, double *acc, pk::Counts &cnt)
+{
+  const pk::ClusterList &cl = *clist;
+  const int nacc = need_virial ? pk::NACC : pk::AV;
+  // only the accumulators this loop writes need zeros
+  for (int c = 0; c < cl.nclus; ++c)
+    std::fill(acc + pk::acc_at(c, 0, 0), acc + pk::acc_at(c, nacc, 0), 0.0);
+  const int newton_pair = force->newton_pair;
+  const int paper = par.visc == pp::VISC_PAPER;
+  const int mixed = par.precision == pp::PRECISION_MIXED;
+  const int chunk = 4;
+  const int nchunk = (cl.nclocal + chunk - 1) / chunk;
+#if defined(_OPENMP)
+#pragma omp for schedule(static, 1) nowait
+#endif
+  for (int c = 0; c < nchunk; ++c) {
+    const int lo = c * chunk, hi = std::min(cl.nclocal, lo + chunk);
+    pk::Counts one = {0.0, 0.0, 0.0};
+    pk::run_cluster_loop(newton_pair, paper, need_virial, mixed, ks, lo, hi, acc, one);
+    cnt.cut += one.cut;
+    cnt.kernel += one.kernel;
+    cnt.visc += one.visc;
+  }
+}
 
-  // owned atoms: dS/dt (eq. 14, Jaumann rate) and dG/dt (eq. 4-6) from the complete L
-  for (int i = 0; i < nlocal; ++i) {
+// the threads' accumulators summed into the atoms in thread order (deterministic),
+// each thread over its share of the clusters (inside run_loop's parallel region); the
+// thread's share of the global virial into vsum6 (a local first: a shared array would
+// put the threads' partial sums on one cache line)
+void PairASPH::reduce_threads(int need_virial, double *vsum6)
+{
+  const pk::ClusterList &cl = *clist;
+  double **f = atom->f;
+  double *drho = atom->drho, *du = atom->desph;
+  const int nth = nthreads;
+  double vsum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+#if defined(_OPENMP)
+#pragma omp for schedule(static)
+#endif
+  for (int c = 0; c < cl.nclus; ++c) {
+    for (int l = 0; l < cl.nvalid[c]; ++l) {
+      const int i = cl.perm[(size_t) c * pk::W + l];
+      for (int t = 0; t < nth; ++t) {
+        const double *b = tbuf + (size_t) t * tbuf_stride;
+        for (int a = 0; a < 3; ++a) f[i][a] += b[pk::acc_at(c, pk::AF + a, l)];
+        drho[i] += b[pk::acc_at(c, pk::ADRHO, l)];
+        du[i] += b[pk::acc_at(c, pk::ADU, l)];
+        for (int k = 0; k < 9; ++k) L[i][k] += b[pk::acc_at(c, pk::AL + k, l)];
+        if (!need_virial) continue;
+        for (int k = 0; k < 6; ++k) {
+          const double v = b[pk::acc_at(c, pk::AV + k, l)];
+          if (vflag_atom) vatom[i][k] += v;
+          vsum[k] += v;
+        }
+      }
+    }
+  }
+  if (need_virial)
+    for (int k = 0; k < 6; ++k) vsum6[k] = vsum[k];
+}
+
+// the global virial without fdotr: every pair's share, owned and ghost atoms alike
+// (ev_tally_xyz's newton rule is in the j-side weight of the loop), in thread order
+void PairASPH::tally_virial(const double *vpart)
+{
+  for (int t = 0; t < nthreads; ++t)
+    for (int k = 0; k < 6; ++k) virial[k] += vpart[6 * t + k];
+}
+
+// owned atoms: dS/dt (eq. 14, Jaumann rate) and dG/dt (eq. 4-6) from the complete L
+void PairASPH::tensor_rates()
+{
+  double **gmat = atom->smd_data_9, **smat = atom->smd_stress;
+  const int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; ++i) {
     if (!typeflag[type[i]]) {
       for (int k = 0; k < 6; ++k) dS[i][k] = 0.0;
       for (int k = 0; k < 9; ++k) dG[i][k] = 0.0;
@@ -331,13 +387,6 @@ void PairASPH::compute(int eflag, int vflag)
     const Mat3 Li = am::load_mat9(L[i]);
     am::store_sym6(am::jaumann_dSdt(am::load_sym6(smat[i]), Li, par.shear), dS[i]);
     am::store_mat9(am::dGdt(am::load_mat9(gmat[i]), Li), dG[i]);
-  }
-
-  if (vflag_fdotr) virial_fdotr_compute();
-
-  if (diagnose) {
-    report(semi_axis.data());
-    diagnose = 0;
   }
 }
 

@@ -24,6 +24,8 @@ PairStyle(asph,PairASPH);
 namespace asphtribo {
 namespace pairkernel {
   class ClusterList;
+  struct Counts;
+  struct Setup;
 }
 }    // namespace asphtribo
 
@@ -88,6 +90,16 @@ class PairASPH : public Pair {
 
   void allocate();
   void grow_peratom();
+  // the steps of compute(), in their order
+  bool clusters_outdated() const;
+  void fill_tables();
+  void pack_atoms(double norm);
+  void run_loop(const asphtribo::pairkernel::Setup &ks, int need_virial, double *vpart);
+  void loop_clusters(const asphtribo::pairkernel::Setup &ks, int need_virial, double *acc,
+                     asphtribo::pairkernel::Counts &cnt);
+  void reduce_threads(int need_virial, double *vsum6);
+  void tally_virial(const double *vpart);
+  void tensor_rates();
   void grow_thread_buffers(int nth, size_t stride);
   void build_clusters();
   void check_atoms(double *semi_axis);
