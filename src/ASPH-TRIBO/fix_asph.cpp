@@ -6,11 +6,14 @@
                          v   += dt/2 f/m              half kick
                          x   += dt v                  drift
                          q   += dt qdot_n             full-step estimate (Heun predictor)
-     pair compute        rates f, qdot_{n+1} at (x_{n+1}, vest, q estimate)
-     final_integrate     v   += dt/2 f/m              second half kick
+     pair compute        rates f, qdot_{n+1} at (x_{n+1}, vest, q estimate); of G
+                         only the velocity gradient L
+     final_integrate     dG/dt_{n+1} from L and the estimate of G (eq. 4-6)
+                         v   += dt/2 f/m              second half kick
                          q   += dt/2 (qdot_{n+1} - qdot_n)
    so that q_{n+1} = q_n + dt/2 (qdot_n + qdot_{n+1}), the same two half kicks
-   as v, with the rates taken at the full-step estimates of v and q.
+   as v, with the rates taken at the full-step estimates of v and q. With
+   G fixed, G is not integrated (its rate is not computed).
 ------------------------------------------------------------------------- */
 
 #include "fix_asph.h"
@@ -61,16 +64,17 @@ double positive(LAMMPS *lmp, const char *key, const char *value)
 
 FixASPH::FixASPH(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), cfl(0.3), adaptive(0), dtmax(0.0), dt_cfl(INF), cfl_step(-1), cfl_tag(0),
-    fault_warn(0), dt_error(0), nfault(0), nfault_run(0), qout(0.0), qvisc(0.0), rate_out(0.0),
-    rate_visc(0.0), rate0(nullptr), vgrad(nullptr)
+    fault_warn(0), dt_error(0), g_evolve(1), nfault(0), nfault_run(0), qout(0.0), qvisc(0.0),
+    rate_out(0.0), rate_visc(0.0), rate0(nullptr), vgrad(nullptr), gdot(nullptr)
 {
   if (!utils::strmatch(atom->atom_style, "^asph$"))
     error->all(FLERR, "fix asph requires atom_style asph (not {})", atom->atom_style);
 
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (key != "cfl" && key != "dtmax" && key != "faults" && key != "dtcheck")
-      error->all(FLERR, "fix asph: unknown keyword '{}' (known: cfl dtmax faults dtcheck)", key);
+    if (key != "cfl" && key != "dtmax" && key != "faults" && key != "dtcheck" && key != "G")
+      error->all(FLERR, "fix asph: unknown keyword '{}' (known: cfl dtmax faults dtcheck G)",
+                 key);
     if (iarg + 1 >= narg) error->all(FLERR, "fix asph: keyword {} needs a value", key);
     const std::string value = arg[iarg + 1];
     if (key == "cfl") {
@@ -82,10 +86,14 @@ FixASPH::FixASPH(LAMMPS *lmp, int narg, char **arg) :
       if (value != "error" && value != "warn")
         error->all(FLERR, "fix asph: faults = '{}' must be error or warn", value);
       fault_warn = (value == "warn");
-    } else {
+    } else if (key == "dtcheck") {
       if (value != "error" && value != "warn")
         error->all(FLERR, "fix asph: dtcheck = '{}' must be error or warn", value);
       dt_error = (value == "error");
+    } else {
+      if (value != "evolve" && value != "fixed")
+        error->all(FLERR, "fix asph: G = '{}' must be evolve or fixed", value);
+      g_evolve = (value == "evolve");
     }
   }
   if (dtmax > 0.0 && !adaptive)
@@ -120,6 +128,7 @@ FixASPH::~FixASPH()
   delete[] extlist;
   memory->destroy(rate0);
   memory->destroy(vgrad);
+  memory->destroy(gdot);
 }
 
 int FixASPH::setmask()
@@ -207,6 +216,9 @@ void FixASPH::setup(int /*vflag*/)
     if (mask[i] & groupbit) check_state(i, "start of run", true);
 
   copy_velgrad();
+  if (g_evolve)
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((mask[i] & groupbit) && owner[atom->type[i]]) g_rate(i, owner[atom->type[i]]);
   energy_rates(rate_out, rate_visc);
   dt_cfl = cfl_estimate(true);
   if (adaptive)
@@ -253,13 +265,15 @@ void FixASPH::initial_integrate(int /*vflag*/)
     r[1] = du[i];
     PairASPH *p = owner[type[i]];
     for (int k = 0; k < 6; k++) r[IS + k] = p ? p->dSdt()[i][k] : 0.0;
-    for (int k = 0; k < 9; k++) r[IG + k] = p ? p->dGdt()[i][k] : 0.0;
+    for (int k = 0; k < 9; k++) r[IG + k] = p && g_evolve ? gdot[i][k] : 0.0;
 
     rho[i] += dt * r[0];
     u[i] += dt * r[1];
     for (int k = 0; k < 6; k++) smat[i][k] += dt * r[IS + k];
-    for (int k = 0; k < 9; k++) gmat[i][k] += dt * r[IG + k];
-    pm::symmetrize9(gmat[i]);
+    if (g_evolve) {
+      for (int k = 0; k < 9; k++) gmat[i][k] += dt * r[IG + k];
+      pm::symmetrize9(gmat[i]);
+    }
     check_state(i, "full-step estimate", false);
   }
 }
@@ -285,11 +299,16 @@ void FixASPH::final_integrate()
     rho[i] += h * (drho[i] - r[0]);
     u[i] += h * (du[i] - r[1]);
     if (p) {
-      const double *dS = p->dSdt()[i], *dG = p->dGdt()[i];
+      const double *dS = p->dSdt()[i];
       for (int k = 0; k < 6; k++) smat[i][k] += h * (dS[k] - r[IS + k]);
-      for (int k = 0; k < 9; k++) gmat[i][k] += h * (dG[k] - r[IG + k]);
     }
-    pm::symmetrize9(gmat[i]);
+    if (g_evolve) {
+      if (p) {
+        g_rate(i, p);    // at the estimate of G, before G moves on
+        for (int k = 0; k < 9; k++) gmat[i][k] += h * (gdot[i][k] - r[IG + k]);
+      }
+      pm::symmetrize9(gmat[i]);
+    }
     check_state(i, "end of step", true);
   }
   copy_velgrad();
@@ -425,6 +444,17 @@ void FixASPH::post_run()
   MPI_Allreduce(&mine, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   if (all > 0 && comm->me == 0)
     utils::logmesg(lmp, "WARNING: fix asph: {} fault(s) detected in this run (faults warn)\n", all);
+}
+
+/* ----------------------------------------------------------------------
+   gdot[i] = dG/dt (eq. 4-6) of owned atom i from the velocity gradient L that its
+   pair style computed in the last force evaluation and the G that evaluation saw
+------------------------------------------------------------------------- */
+
+void FixASPH::g_rate(int i, const PairASPH *p)
+{
+  const am::Mat3 L = am::load_mat9(p->velgrad()[i]);
+  am::store_mat9(am::dGdt(am::load_mat9(atom->smd_data_9[i]), L), gdot[i]);
 }
 
 void FixASPH::copy_velgrad()
@@ -567,13 +597,16 @@ void *FixASPH::extract(const char *name, int &dim)
 
 /* ----------------------------------------------------------------------
    per-atom storage: the rates of the step start (needed only inside a step,
-   so atoms that migrate between initial and final integrate take them along)
+   so atoms that migrate between initial and final integrate take them along);
+   gdot is needed only from final_integrate (or setup) to the next
+   initial_integrate, when atoms neither migrate nor are sorted: it stays behind
 ------------------------------------------------------------------------- */
 
 void FixASPH::grow_arrays(int nmax)
 {
   memory->grow(rate0, nmax, NRATE, "fix_asph:rate0");
   memory->grow(vgrad, nmax, 9, "fix_asph:vgrad");
+  memory->grow(gdot, nmax, 9, "fix_asph:gdot");
   array_atom = vgrad;
 }
 
@@ -599,5 +632,5 @@ int FixASPH::unpack_exchange(int nlocal, double *buf)
 
 double FixASPH::memory_usage()
 {
-  return (double) atom->nmax * (NRATE + 9) * sizeof(double);
+  return (double) atom->nmax * (NRATE + 9 + 9) * sizeof(double);
 }

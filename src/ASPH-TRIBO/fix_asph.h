@@ -54,6 +54,7 @@ class FixASPH : public Fix {
   tagint cfl_tag;     // atom that limits it (logged estimates only)
   int fault_warn;     // faults warn: warn and count instead of an error
   int dt_error;       // dtcheck error: a time step above dt_cfl is an error
+  int g_evolve;       // G evolve (1, the default): integrate dG/dt; G fixed (0): keep G
   int fixed_dim[3][2];    // 1 where a box side is a fixed ('f') boundary
   bigint nfault;          // faults detected on this rank (faults warn)
   bigint nfault_run;      // ... at the start of the run
@@ -64,6 +65,7 @@ class FixASPH : public Fix {
   double rate_out, rate_visc;       // their rates at the last force computation
   double **rate0;                   // rates at the start of the step: drho, du, dS (6), dG (9)
   double **vgrad;                   // per-atom output: L (9, row-major)
+  double **gdot;                    // dG/dt at the last force evaluation (9, row-major)
 
   double cfl_estimate(bool log);
   void check_state(int i, const char *when, bool force);
@@ -71,6 +73,7 @@ class FixASPH : public Fix {
   void fault(const std::string &msg);
   void energy_rates(double &out, double &visc) const;
   void copy_velgrad();
+  void g_rate(int i, const PairASPH *p);
 };
 
 }    // namespace LAMMPS_NS

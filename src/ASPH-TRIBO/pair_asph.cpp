@@ -53,7 +53,7 @@ PairASPH::PairASPH(LAMMPS *lmp) : Pair(lmp)
   cut = nullptr;
   typeflag = nullptr;
   nmax = 0;
-  L = dS = dG = sr = nullptr;
+  L = dS = sr = nullptr;
   detG = csound = nullptr;
   diagnose = 0;
   npairs_cut = npairs_kernel = 0.0;
@@ -83,7 +83,6 @@ PairASPH::~PairASPH()
   }
   memory->destroy(L);
   memory->destroy(dS);
-  memory->destroy(dG);
   memory->destroy(sr);
   memory->destroy(detG);
   memory->destroy(csound);
@@ -114,7 +113,6 @@ void PairASPH::grow_peratom()
   nmax = atom->nmax;
   memory->grow(L, nmax, 9, "pair:asph:L");
   memory->grow(dS, nmax, 6, "pair:asph:dS");
-  memory->grow(dG, nmax, 9, "pair:asph:dG");
   memory->grow(sr, nmax, 6, "pair:asph:sr");
   memory->grow(detG, nmax, "pair:asph:detG");
   memory->grow(csound, nmax, "pair:asph:c");
@@ -171,7 +169,7 @@ void PairASPH::build_clusters()
 /* ----------------------------------------------------------------------
    the rates of one step: one pass over the cluster pairs gives f (eq. 2),
    drho/dt (eq. 1), du/dt (eq. 3) and L (eq. 5); the owned atoms then get dS/dt
-   (eq. 14) and dG/dt (eq. 4-6) from their complete L.
+   (eq. 14) from their complete L. fix asph turns L into dG/dt (eq. 4-6).
 ------------------------------------------------------------------------- */
 
 void PairASPH::compute(int eflag, int vflag)
@@ -202,7 +200,7 @@ void PairASPH::compute(int eflag, int vflag)
   if (need_virial && vflag_global && !vflag_fdotr) tally_virial(vpart.data());
 
   if (force->newton_pair) asphtribo::compat::reverse_comm_pair(comm, this);
-  tensor_rates();
+  stress_rates();
   if (vflag_fdotr) virial_fdotr_compute();
 
   if (diagnose) {
@@ -373,20 +371,18 @@ void PairASPH::tally_virial(const double *vpart)
     for (int k = 0; k < 6; ++k) virial[k] += vpart[6 * t + k];
 }
 
-// owned atoms: dS/dt (eq. 14, Jaumann rate) and dG/dt (eq. 4-6) from the complete L
-void PairASPH::tensor_rates()
+// owned atoms: dS/dt (eq. 14, Jaumann rate) from the complete L
+void PairASPH::stress_rates()
 {
-  double **gmat = atom->smd_data_9, **smat = atom->smd_stress;
+  double **smat = atom->smd_stress;
   const int *type = atom->type;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!typeflag[type[i]]) {
       for (int k = 0; k < 6; ++k) dS[i][k] = 0.0;
-      for (int k = 0; k < 9; ++k) dG[i][k] = 0.0;
       continue;
     }
-    const Mat3 Li = am::load_mat9(L[i]);
-    am::store_sym6(am::jaumann_dSdt(am::load_sym6(smat[i]), Li, par.shear), dS[i]);
-    am::store_mat9(am::dGdt(am::load_mat9(gmat[i]), Li), dG[i]);
+    am::store_sym6(am::jaumann_dSdt(am::load_sym6(smat[i]), am::load_mat9(L[i]), par.shear),
+                   dS[i]);
   }
 }
 
@@ -812,7 +808,7 @@ void *PairASPH::extract(const char *name, int &dim)
 
 double PairASPH::memory_usage()
 {
-  return (double) nmax * (9 + 6 + 9 + 6 + 2) * sizeof(double) +
+  return (double) nmax * (9 + 6 + 6 + 2) * sizeof(double) +
       (double) (cdata_size + tbuf_threads * tbuf_stride) * sizeof(double) +
       (double) cdataf_size * sizeof(float) +
       (double) (clist->perm.size() + clist->jc.size() + clist->first.size() +

@@ -3,8 +3,8 @@
 
    One pass over a half neighbour list gives the forces (eq. 2), drho/dt
    (eq. 1), du/dt (eq. 3) and the velocity gradient L (eq. 5, 15); after L is
-   reverse-communicated, the owned atoms get dS/dt (eq. 14, Jaumann) and
-   dG/dt (eq. 4-6). fix asph integrates them.
+   reverse-communicated, the owned atoms get dS/dt (eq. 14, Jaumann). fix asph
+   integrates them and computes dG/dt (eq. 4-6) from L.
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -51,10 +51,11 @@ class PairASPH : public Pair {
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
-  // For fix asph: per-atom rates of the owned atoms, valid after compute().
+  // For fix asph: per-atom values of the owned atoms of this instance's types, valid
+  // from compute() to the next one: the velocity gradient (the input of dG/dt,
+  // eq. 4-6, which fix asph computes) and dS/dt
   double **velgrad() const { return L; }    // 9, row-major L^ab = dv^a/dx^b
   double **dSdt() const { return dS; }      // 6, Voigt
-  double **dGdt() const { return dG; }      // 9, row-major
   const Params &params() const { return par; }
   // viscous heating rate of the pairs this rank computed in the last compute(),
   // sum of m (du/dt) from the Pi term (sum over the ranks: the whole pair style's)
@@ -68,7 +69,7 @@ class PairASPH : public Pair {
   int *typeflag;
 
   int nmax;
-  double **L, **dS, **dG;    // per-atom rates (owned + ghost for L)
+  double **L, **dS;          // per-atom L (owned + ghost) and dS/dt (owned)
   double *detG, *csound;     // per-atom tables of the current step
   double **sr;               // sigma/rho^2, Voigt
   int diagnose;              // report on the first compute() after init
@@ -99,7 +100,7 @@ class PairASPH : public Pair {
                      asphtribo::pairkernel::Counts &cnt);
   void reduce_threads(int need_virial, double *vsum6);
   void tally_virial(const double *vpart);
-  void tensor_rates();
+  void stress_rates();
   void grow_thread_buffers(int nth, size_t stride);
   void build_clusters();
   void check_atoms(double *semi_axis);

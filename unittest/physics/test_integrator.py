@@ -157,3 +157,27 @@ def test_run_continuation(prec):
     split = np.abs(out["one"] - out["split"]).max() / scale
     print(f"run 20 vs run 10 + run 10: {split:.3g} (relative)")
     assert 0 < split < 1e-4
+
+
+# Catches: `G fixed` that still moves G (by round-off too: an added zero rate, the
+# symmetrisation) or that stops the other fields; `G evolve` that is not the default
+# or does not move G.
+@pytest.mark.parametrize("prec", ["double", "mixed"])
+def test_G_fixed_and_G_evolve(prec):
+    fields = [("x", 3), ("v", 3), ("rho", 1), ("esph", 1), ("smd_stress", 6), ("smd_data_9", 9)]
+    start, end = {}, {}
+    for mode in ("", "G evolve", "G fixed"):
+        lmp = block(0.01, fixargs=mode, prec=prec)
+        start[mode] = {f: np.array(lmp.gather_atoms(f, 1, c)) for f, c in fields}
+        lmp.command("run 40")
+        end[mode] = {f: np.array(lmp.gather_atoms(f, 1, c)) for f, c in fields}
+        lmp.close()
+    for f, _ in fields:
+        assert np.array_equal(end[""][f], end["G evolve"][f]), f
+    fixed, evolve = end["G fixed"], end["G evolve"]
+    assert np.array_equal(fixed["smd_data_9"], start["G fixed"]["smd_data_9"])
+    assert np.abs(evolve["smd_data_9"] - start["G evolve"]["smd_data_9"]).max() > 1e-3
+    for f in ("x", "v", "rho", "esph", "smd_stress"):
+        change = np.abs(fixed[f] - start["G fixed"][f]).max()
+        print(f"G fixed: max change of {f} over the run {change:.3g}")
+        assert change > 1e-3, f

@@ -203,6 +203,10 @@ CASES = [
      r"fix asph: dtcheck = '1' must be error or warn", {}),
     ("fix asph: dtcheck no value", FIX + "fix int all asph dtcheck",
      r"fix asph: keyword dtcheck needs a value", {}),
+    ("fix asph: G value", FIX + "fix int all asph G frozen",
+     r"fix asph: G = 'frozen' must be evolve or fixed", {}),
+    ("fix asph: G no value", FIX + "fix int all asph G",
+     r"fix asph: keyword G needs a value", {}),
     ("fix asph: dtmax text", FIX + "fix int all asph cfl 0.3 dtmax big",
      r"Expected floating point parameter instead of 'big' in input script or data file.*"
      r"fix_asph\.cpp", {}),
@@ -379,7 +383,7 @@ print("NO ERROR")
 
 
 # the number of cases, as doc/guarantees.md gives it (both change together)
-TOTAL = 234
+TOTAL = 236
 
 
 def test_count(capsys):
