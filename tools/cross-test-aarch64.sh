@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Cross-compile the math layer's unit tests (unittest/math: kernel, tensors, the
-# vectorised exp and the pair loop itself over its cluster list) for aarch64 with Debian's cross compiler and run
-# them under qemu-user: the header-only math has no x86-only code. Speed on aarch64
-# is not measured here (qemu). Debian 12, as root (installs the two packages).
+# vectorised exp, the pair evaluator and the pair loop itself over its cluster list) for
+# aarch64 with Debian's cross compiler and run them under qemu-user: the header-only
+# math has no x86-only code. Speed on aarch64 is not measured here (qemu). Debian 12,
+# as root (installs the two packages).
 #   usage: bash tools/cross-test-aarch64.sh [work-dir [gtest options]]   (default: build/aarch64)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,7 +27,7 @@ $cxx -O3 -fno-trapping-math -Isrc/ASPH-TRIBO -c src/ASPH-TRIBO/pair_asph_cluster
   -o "$work/pair_asph_cluster.o"
 $cxx -I"$gt/include" -Isrc/ASPH-TRIBO -I/usr/include/eigen3 \
   unittest/math/test_kernel.cpp unittest/math/test_tensor.cpp unittest/math/test_vexp.cpp \
-  unittest/math/test_cluster_loop.cpp "$work/pair_asph_cluster.o" \
+  unittest/math/test_pair_eval.cpp unittest/math/test_cluster_loop.cpp "$work/pair_asph_cluster.o" \
   "$work/gtest-all.o" "$work/gtest_main.o" -static -pthread -o "$work/test_asph_math"
 file "$work/test_asph_math" | sed 's/, BuildID.*//'
 qemu-aarch64 "$work/test_asph_math" "$@"

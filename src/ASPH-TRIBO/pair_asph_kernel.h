@@ -1,9 +1,9 @@
 /* -*- c++ -*- ----------------------------------------------------------
    ASPH-TRIBO: the hot loop of pair_style asph, over cluster pairs.
 
-   The same arithmetic as the Eigen helpers of asph_math.h (kernel_side,
-   kernel_pair, visc_Pi_pair[_dissipative], pair_tensor, pair_accel, pair_drho,
-   pair_du, pair_velgrad), written out so that the compiler vectorises it. Atoms
+   The physics of a pair is paireval::pair_eval (asph_pair_eval.h), called for
+   every lane of a vectorised pass; this file holds the cluster iteration, the
+   lane masks, the passes and the accumulation of the pair terms. Atoms
    are grouped into clusters of W spatially close atoms of one type
    (pair_asph_cluster.h); a cluster's per-atom records are stored field by field
    (structure of arrays, W lanes per field), so one i atom against one j cluster
@@ -33,7 +33,7 @@
 #ifndef ASPHTRIBO_PAIR_ASPH_KERNEL_H
 #define ASPHTRIBO_PAIR_ASPH_KERNEL_H
 
-#include "asph_vexp.h"
+#include "asph_pair_eval.h"
 
 #include <cmath>
 #include <cstddef>
@@ -144,6 +144,20 @@ namespace pairkernel {
     return p;
   }
 
+  // one lane's atom of a cluster block, for pair_eval (the accessors of paireval::Side):
+  // field f at q[f * FS]
+  template <typename T, int FS> struct LaneSide {
+    const T *q;
+    T f(int k) const { return q[k * FS]; }
+    T gg(int k) const { return f(GG + k); }
+    T g(int k) const { return f(G + k); }
+    T wn() const { return f(WN); }
+    T sr(int k) const { return f(SR + k); }
+    T c() const { return f(C); }
+    T irho() const { return f(IRHO); }
+    T v(int k) const { return f(V + k); }
+  };
+
   struct Counts {
     double cut, kernel;
     double visc;    // viscous heating rate sum_i m_i (du_i/dt)_Pi of these pairs (energy/time)
@@ -153,6 +167,263 @@ namespace pairkernel {
   template <typename T> inline const T *blocks(const Setup &s);
   template <> inline const double *blocks<double>(const Setup &s) { return s.cdata; }
   template <> inline const float *blocks<float>(const Setup &s) { return s.cdataf; }
+
+  // the constants of the lanes of one cluster pair (A, B)
+  struct ClusterPair {
+    double cs;        // cutoff^2 of the two types
+    double wcount;    // 2 where both atoms get the pair here, 1 (ghost j, newton off)
+    bool self;        // B == A: the upper triangle only
+    bool ghost;       // B holds ghost atoms
+    bool rule;        // the ghost rule is tested per lane (newton on)
+  };
+
+  // One pass: the i atom a (R = 2: atoms a, a + 1) against the P lanes of a j cluster.
+  // Masks the lanes (cutoff, the self pair's triangle, the ghost rule, R = 2: an i atom
+  // past na), evaluates every lane's pair (pair_eval: masked lanes give exact zeros) and
+  // adds its terms, times the partner's mass, to the i sums ib / ibq and the j sums
+  // jdl / jql (field k of lane l at k * P + l). Per-pair term: paireval::Terms, and here
+  // its accumulation on both sides (doc/internals.md, "The pair loop").
+  // i field f of lane l: isrc[f * IS + l * IL], coordinate k: ix[k * IS + l * IL];
+  // j field f: jsl[f * P + l], coordinate k: jxl[k * P + l].
+  template <int NEWTON, bool VIRIAL, paireval::Visc VISC, typename T, int R, typename TQ,
+            int NA, int P = R * W>
+  inline __attribute__((always_inline)) void
+  lane_pass(const ClusterPair &cp, int a, int na, const double *__restrict ix,
+            const T *__restrict isrc, const double *__restrict jxl, const T *__restrict jsl,
+            double (&ib)[NA][P], TQ *__restrict ibq, double *__restrict jdl,
+            TQ *__restrict jql, double (&lsum)[3][P], const paireval::Params<T> &prm)
+  {
+    constexpr int IS = R > 1 ? P : W, IL = R > 1 ? 1 : 0;
+    constexpr bool MIX = sizeof(T) < sizeof(double);
+    constexpr int QU = ADU - ADRHO, QL = AL - ADRHO;    // du and L as offsets from drho
+    const double cs = cp.cs, wcount = cp.wcount;
+    const bool rule = cp.rule, ghost = cp.ghost;
+    // the self pair's upper triangle, compared in doubles: an int lane test
+    // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
+    const double lmin = cp.self ? a + 0.5 : -(double) W;
+    const double imax = na - a - 0.5;    // R > 1: lanes of an i atom past na are off
+    auto I = [isrc](int f, int l) -> T { return isrc[f * IS + l * IL]; };
+    auto J = [jsl](int f, int l) -> T { return jsl[f * P + l]; };
+    // the lane count as a constant: GCC 12 vectorises the lane loop of every instance
+    // (one zmm per field on AVX-512, ymm on AVX2; doc/performance.md section 5)
+    constexpr int nl = P;
+
+#pragma omp simd
+    for (int l = 0; l < nl; ++l) {
+      const double xi0 = ix[l * IL], xi1 = ix[IS + l * IL], xi2 = ix[2 * IS + l * IL];
+      const double xj0 = jxl[l], xj1 = jxl[P + l], xj2 = jxl[2 * P + l];
+      const double x0 = xi0 - xj0, x1 = xi1 - xj1, x2 = xi2 - xj2;
+      const double rsq = x0 * x0 + x1 * x1 + x2 * x2;
+      // bitwise & and |, not && and ||: no branches in the loop body
+      const bool above =
+          (xj0 > xi0) | ((xj0 == xi0) & ((xj1 > xi1) | ((xj1 == xi1) & (xj2 >= xi2))));
+      const bool m = (rsq < cs) & (DLANE[l] > lmin) & (!rule | above) &
+          (R == 1 || IOFF[l] < imax);
+      const T y0 = x0, y1 = x1, y2 = x2;    // the separation in T
+      // (this store before pair_eval's loads: otherwise GCC sinks the loads that only a
+      // kernel side within its cut uses into branches, and vectorises no lane loop
+      // but AVX-512's, which has masked loads)
+      lsum[0][l] += m ? wcount : 0.0;
+      const paireval::Terms<T> t = paireval::pair_eval<T, VISC>(
+          m, y0, y1, y2, LaneSide<T, IS>{isrc + l * IL}, LaneSide<T, P>{jsl + l}, prm);
+      lsum[1][l] += t.kernel ? wcount : 0.0;
+      const T gg0 = t.g[0], gg1 = t.g[1], gg2 = t.g[2];
+      const T w0 = t.v[0], w1 = t.v[1], w2 = t.v[2];
+      const T Ag0 = t.Ag[0], Ag1 = t.Ag[1], Ag2 = t.Ag[2];
+      const T vg = t.vg, vAg = t.vAg;
+      const T mi = I(M, l), mjm = J(M, l), mrhoi = I(MRHO, l);
+      // i side: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
+      // (mixed: the pair's force m_i m_j A g itself, so that j gets exactly minus
+      // what i gets; double keeps m_i for the end, as the results have always been)
+      ib[AF][l] += (MIX ? mi * mjm : mjm) * Ag0;
+      ib[AF + 1][l] += (MIX ? mi * mjm : mjm) * Ag1;
+      ib[AF + 2][l] += (MIX ? mi * mjm : mjm) * Ag2;
+      TQ *__restrict iq = ibq + l;    // iq[(k - ADRHO) * P]: i sum k in [ADRHO, AV)
+      iq[0] += mjm * vg;
+      iq[QU * P] += T(-0.5) * mjm * vAg;
+      const T cL = -J(MRHO, l);
+      iq[QL * P] += cL * w0 * gg0, iq[(QL + 1) * P] += cL * w0 * gg1;
+      iq[(QL + 2) * P] += cL * w0 * gg2, iq[(QL + 3) * P] += cL * w1 * gg0;
+      iq[(QL + 4) * P] += cL * w1 * gg1, iq[(QL + 5) * P] += cL * w1 * gg2;
+      iq[(QL + 6) * P] += cL * w2 * gg0, iq[(QL + 7) * P] += cL * w2 * gg1;
+      iq[(QL + 8) * P] += cL * w2 * gg2;
+      // j side (masked lanes add zeros; a ghost j without newton gets nothing,
+      // its own rank computes the pair again)
+      const T mm = mjm * mi;
+      const T jw = (NEWTON || !ghost) ? T(1.0) : T(0.0);
+      // viscous heating of the pair, m_i du_i + m_j du_j from the Pi term alone:
+      // mm Pi vg / 2 on each side (the j side only where this rank adds it)
+      lsum[2][l] += (T(0.5) + T(0.5) * jw) * mm * t.Pi * vg;
+      double *__restrict jd = jdl + l;
+      TQ *__restrict jq = jql + l;    // jq[(k - ADRHO) * P]: j sum k in [ADRHO, AV)
+      jd[AF * P] -= jw * mm * Ag0;
+      jd[(AF + 1) * P] -= jw * mm * Ag1;
+      jd[(AF + 2) * P] -= jw * mm * Ag2;
+      jq[0] += jw * mi * vg;
+      jq[QU * P] += jw * T(-0.5) * mi * vAg;
+      const T c0 = -jw * mrhoi * w0, c1 = -jw * mrhoi * w1, c2 = -jw * mrhoi * w2;
+      jq[QL * P] += c0 * gg0, jq[(QL + 1) * P] += c0 * gg1;
+      jq[(QL + 2) * P] += c0 * gg2, jq[(QL + 3) * P] += c1 * gg0;
+      jq[(QL + 4) * P] += c1 * gg1, jq[(QL + 5) * P] += c1 * gg2;
+      jq[(QL + 6) * P] += c2 * gg0, jq[(QL + 7) * P] += c2 * gg1;
+      jq[(QL + 8) * P] += c2 * gg2;
+      if constexpr (VIRIAL) {
+        // r (x) f of the pair, f = m_i m_j Ag on i; half to each side (the i side
+        // times m_i below), the j side where this rank adds it (ev_tally_xyz)
+        const T v0 = y0 * Ag0, v1 = y1 * Ag1, v2 = y2 * Ag2, v3 = y0 * Ag1, v4 = y0 * Ag2,
+                v5 = y1 * Ag2;
+        const T hi_ = T(0.5) * mjm, hj = T(0.5) * jw * mm;
+        ib[AV][l] += hi_ * v0, ib[AV + 1][l] += hi_ * v1, ib[AV + 2][l] += hi_ * v2;
+        ib[AV + 3][l] += hi_ * v3, ib[AV + 4][l] += hi_ * v4, ib[AV + 5][l] += hi_ * v5;
+        jd[AV * P] += hj * v0, jd[(AV + 1) * P] += hj * v1;
+        jd[(AV + 2) * P] += hj * v2, jd[(AV + 3) * P] += hj * v3;
+        jd[(AV + 4) * P] += hj * v4, jd[(AV + 5) * P] += hj * v5;
+      }
+    }
+  }
+
+  // R > 1: the fields of the i atoms of each pass of cluster A, lane by lane (atoms past
+  // na are the block's padding records)
+  template <int R, typename T, class IEXP, class IXP>
+  inline __attribute__((always_inline)) void expand_i(const T *pat, const double *pa,
+                                                      IEXP &iexp, IXP &ixp)
+  {
+    for (int p = 0; p < W / R; ++p)
+      for (int h = 0; h < R; ++h) {
+        for (int f = 0; f < NF; ++f)
+          for (int l = 0; l < W; ++l) iexp[p][f][h * W + l] = pat[f * W + R * p + h];
+        for (int k = 0; k < 3; ++k)
+          for (int l = 0; l < W; ++l) ixp[p][k][h * W + l] = pa[(X + k) * W + R * p + h];
+      }
+  }
+
+  // R > 1: prefetch the j cluster Bn's T block and x, which expand_j reads first
+  template <typename T>
+  inline __attribute__((always_inline)) void prefetch_j(const Setup &s, const T *tdata, int Bn)
+  {
+    const char *nt = (const char *) (tdata + (std::size_t) Bn * NF * W);
+    for (int o = 0; o < (int) (NF * W * sizeof(T)); o += 64) __builtin_prefetch(nt + o);
+    const char *nx = (const char *) (s.cdata + ((std::size_t) Bn * NF + X) * W);
+    for (int o = 0; o < (int) (3 * W * sizeof(double)); o += 64) __builtin_prefetch(nx + o);
+  }
+
+  // R > 1: the j cluster's fields and x, R times over the lanes of a pass, and the zeroed
+  // double j sums that the passes write (force and virial; [QA, NA) and [0, ADRHO)).
+  // (Copies a field at a time, by memcpy: GCC turns element loops into scalar moves and
+  // dst[l] = src[l % W] into gathers. These copies, zeroing and folds are a large share
+  // of this loop's time, doc/performance.md sec. 6)
+  template <int R, int NA, int QA, typename T, class JEXP, class JXP, class JT>
+  inline __attribute__((always_inline)) void expand_j(const T *pbt, const double *pb,
+                                                      JEXP &jexp, JXP &jxp, JT &jt)
+  {
+    constexpr int P = R * W;
+    for (int f = 0; f < NF; ++f)
+      for (int h = 0; h < R; ++h) std::memcpy(&jexp[f][h * W], pbt + f * W, sizeof(T) * W);
+    for (int k = 0; k < 3; ++k)
+      for (int h = 0; h < R; ++h) std::memcpy(&jxp[k][h * W], pb + (X + k) * W, sizeof(double) * W);
+    for (int k = 0; k < NA; ++k)
+      if (k < ADRHO || k >= QA) std::memset(&jt[k][0], 0, sizeof(double) * P);
+  }
+
+  // PICK: the passes of A (bit p) whose i atoms some lane of B can reach (B's box bx is
+  // this step's) and, under the ghost rule, that do not lie above all of B in x: the W
+  // atoms of A tested at once, without branches
+  template <int R>
+  inline __attribute__((always_inline)) unsigned
+  pick_passes(const double *pa, const double *bx, double cs, bool rule)
+  {
+    // (B's box in locals: read through bx, GCC reloads it in the lane loop)
+    const double bb[6] = {bx[0], bx[1], bx[2], bx[3], bx[4], bx[5]};
+    alignas(64) double reach[W];
+#pragma omp simd
+    for (int l = 0; l < W; ++l) {    // (padding atoms are far from every box)
+      const double xi0 = pa[X * W + l];
+      reach[l] = (box_gap2(xi0, pa[(X + 1) * W + l], pa[(X + 2) * W + l], bb) < cs) &
+              !(rule & (xi0 > bb[3]))
+          ? 1.0
+          : 0.0;
+    }
+    unsigned run = 0;
+    for (int l = 0; l < W; ++l) run |= (unsigned) (reach[l] != 0.0) << l;
+    if (R > 1) run = (run | (run >> 1)) & 0x55u;    // pass p: atoms 2p and 2p + 1
+    return run;
+  }
+
+  // not PICK: whether pass p is to run (the test of pick_passes for its atoms, a branch
+  // per pass)
+  template <int R>
+  inline __attribute__((always_inline)) bool
+  pass_reaches(const double *pa, int p, const double *bx, double cs, bool rule)
+  {
+    bool reach = false;
+    for (int h = 0; h < R; ++h) {
+      const int ai = R * p + h;
+      const double xi0 = pa[X * W + ai];
+      reach = reach || (box_gap2(xi0, pa[(X + 1) * W + ai], pa[(X + 2) * W + ai], bx) < cs &&
+                        !(rule && xi0 > bx[3]));
+    }
+    return reach;
+  }
+
+  // the j sums of a cluster pair's passes into B's accumulators ab: R > 1, the double sums
+  // jt folded into the cluster's W lanes; MIX, the float sums jtq of drho, du and L
+  template <bool MIX, int R, int NA, int QA, class JT, class JTQ>
+  inline __attribute__((always_inline)) void fold_j(double *__restrict ab, JT &jt, JTQ &jtq)
+  {
+    constexpr int NJQ = AV - ADRHO;
+    if constexpr (R > 1) {
+      auto fold = [&](int k) {
+#pragma omp simd
+        for (int l = 0; l < W; ++l) ab[k * W + l] += jt[k][l] + jt[k][W + l];
+      };
+      for (int k = 0; k < ADRHO; ++k) fold(k);
+      for (int k = QA; k < NA; ++k) fold(k);
+    }
+    if constexpr (MIX)
+      for (int k = 0; k < NJQ; ++k)
+#pragma omp simd
+        for (int l = 0; l < W; ++l) {
+          // (R > 1: the two halves added in float first, one convert instead of two)
+          if constexpr (R > 1)
+            ab[(ADRHO + k) * W + l] += (double) (jtq[k][l] + jtq[k][W + l]);
+          else
+            ab[(ADRHO + k) * W + l] += (double) jtq[k][l];
+        }
+  }
+
+  // MIX: the float i sums iaq of the passes run (bits of qrun: their first atoms) into
+  // the double ones ia, and zeroed
+  template <int R, typename T, class IA, class IAQ>
+  inline __attribute__((always_inline)) void flush_i(unsigned &qrun, IA &ia, IAQ &iaq)
+  {
+    constexpr int NJQ = AV - ADRHO, P = R * W;
+    for (; qrun != 0; qrun &= qrun - 1) {
+      const int p = __builtin_ctz(qrun) / R;
+      for (int k = 0; k < NJQ; ++k)
+        for (int l = 0; l < P; ++l) {
+          ia[p][ADRHO + k][l] += (double) iaq[p][k][l];
+          iaq[p][k][l] = T(0.0);
+        }
+    }
+  }
+
+  // the i side of cluster A, summed over the lanes, into its accumulators ai (force =
+  // m a: init_style insists on units where ftm2v = 1; double multiplies the force and
+  // the virial by m_i here, mixed has it in each pair's force)
+  template <bool MIX, int R, int NA, class IA>
+  inline __attribute__((always_inline)) void reduce_i(double *ai, const double *pa, int na,
+                                                      const IA &ia)
+  {
+    for (int a = 0; a < na; ++a) {
+      const double mi = pa[M * W + a];
+      const int p = a / R, h = a % R;
+      for (int k = 0; k < NA; ++k) {
+        double sum = 0.0;
+        for (int l = 0; l < W; ++l) sum += ia[p][k][h * W + l];
+        ai[k * W + a] += ((k < ADRHO && !MIX) || k >= AV ? mi : 1.0) * sum;
+      }
+    }
+  }
 
   // local clusters [lo, hi); NEWTON = newton_pair, PAPER = visc paper; VIRIAL: also
   // the per-pair virial (per-atom virial, or the global one without fdotr) into AV;
@@ -164,8 +435,11 @@ namespace pairkernel {
   // float on AVX-512 (16 lanes fill a zmm; W = 16 clusters would fill fewer lanes
   // within the cutoff); the i fields of each pass and the j fields are first laid out
   // lane by lane, and the j sums of a j cluster's passes are folded into its W lanes
-  // at the end. PICK: how the passes of a j cluster that can reach it are found (below).
+  // at the end. PICK: how the passes of a j cluster that can reach it are found
+  // (pick_passes, or pass_reaches per pass: which each loop uses, the faster one,
+  // doc/performance.md section 5).
   // The results do not depend on R or PICK beyond round-off (R) and not at all (PICK).
+  // The pairs' physics is paireval::pair_eval (asph_pair_eval.h), called by lane_pass.
 
   template <int NEWTON, int PAPER, bool VIRIAL, typename T = double, int R = 1,
             bool PICK = true>
@@ -176,11 +450,10 @@ namespace pairkernel {
     constexpr int NA = VIRIAL ? NACC : AV;    // the accumulators this loop writes
     constexpr int P = R * W;                  // lanes of a pass
     constexpr int NP = W / R;                 // passes of one cluster A over one j cluster
-    // i field f of lane l: isrc[f * IS + l * IL] (R = 1: the block itself, one lane)
-    constexpr int IS = R > 1 ? P : W, IL = R > 1 ? 1 : 0;
     constexpr int RX = R > 1 ? 1 : 0;         // the lane-by-lane copies exist (R > 1)
-    const T aW = s.alpha_W, ec2 = s.etacut2, eps2 = s.eps2;
-    const T aPi = s.alpha_Pi, bPi = s.beta_Pi;
+    constexpr paireval::Visc VISC = PAPER ? paireval::Visc::paper : paireval::Visc::dissipative;
+    const paireval::Params<T> prm = {T(s.alpha_W), T(s.etacut2), T(s.alpha_Pi), T(s.beta_Pi),
+                                     T(s.eps2)};
     const T *const tdata = blocks<T>(s);
     constexpr bool MIX = sizeof(T) < sizeof(double);
     // pair counts as doubles (exact: integers far below 2^53), as unconditional adds of
@@ -194,10 +467,6 @@ namespace pairkernel {
     alignas(64) double lsum[3][P];    // cut, kernel, visc
     for (int k = 0; k < 3; ++k)
       for (int l = 0; l < P; ++l) lsum[k][l] = 0.0;
-    // the lane count as a constant: GCC 12 vectorises the lane loop of every instance
-    // (one zmm per field on AVX-512; two ymm, which it interleaves, on AVX2;
-    // doc/performance.md section 5)
-    constexpr int nl = P;
 
     // R > 1: the i fields of each pass, the j cluster's fields and its j sums, by lane
     alignas(64) T iexp[RX ? NP : 1][RX ? NF : 1][RX ? P : 1];
@@ -209,9 +478,10 @@ namespace pairkernel {
     // summed in float over the passes of one j cluster (at most W terms a lane), then
     // added to the double sums once per cluster pair. The force stays double pair by
     // pair, so that j gets exactly minus what i gets.
-    constexpr int NJQ = AV - ADRHO, QU = ADU - ADRHO, QL = AL - ADRHO;
+    constexpr int NJQ = AV - ADRHO;
     constexpr int QA = MIX ? AV : ADRHO;      // the j sums of k in [ADRHO, QA) go to jtq
     alignas(64) T jtq[MIX ? NJQ : 1][MIX ? P : 1];
+    using TQ = std::conditional_t<MIX, T, double>;
 
     for (int A = lo; A < hi; ++A) {
       const double *__restrict pa = s.cdata + (std::size_t) A * NF * W;
@@ -236,48 +506,19 @@ namespace pairkernel {
         for (int p = 0; p < NP; ++p)
           for (int k = 0; k < NJQ; ++k)
             for (int l = 0; l < P; ++l) iaq[p][k][l] = T(0.0);
-      if constexpr (R > 1)    // (atoms past na are the block's padding records)
-        for (int p = 0; p < NP; ++p)
-          for (int h = 0; h < R; ++h) {
-            for (int f = 0; f < NF; ++f)
-              for (int l = 0; l < W; ++l) iexp[p][f][h * W + l] = pat[f * W + R * p + h];
-            for (int k = 0; k < 3; ++k)
-              for (int l = 0; l < W; ++l) ixp[p][k][h * W + l] = pa[(X + k) * W + R * p + h];
-          }
+      if constexpr (R > 1) expand_i<R>(pat, pa, iexp, ixp);
 
       for (int q = qb; q < qe; ++q) {
         const int B = s.jc[q];
         const double *__restrict pb = s.cdata + (std::size_t) B * NF * W;
         const T *__restrict pbt = tdata + (std::size_t) B * NF * W;
         double *__restrict ab = acc + (std::size_t) B * NACC * W;
-        // R > 1: prefetch the next j cluster's T block and x, which its copies below
-        // read first
         if constexpr (R > 1)
-          if (q + 1 < qe) {
-            const int Bn = s.jc[q + 1];
-            const char *nt = (const char *) (tdata + (std::size_t) Bn * NF * W);
-            for (int o = 0; o < (int) (NF * W * sizeof(T)); o += 64) __builtin_prefetch(nt + o);
-            const char *nx = (const char *) (s.cdata + ((std::size_t) Bn * NF + X) * W);
-            for (int o = 0; o < (int) (3 * W * sizeof(double)); o += 64)
-              __builtin_prefetch(nx + o);
-          }
-        const double cs = cutsqa[s.ctype[B]];
-        const bool self = B == A, ghost = B >= s.nclocal;
-        const bool rule = NEWTON && s.jrule[q];    // the per-lane rule for ghosts
-        const double wcount = (NEWTON || !ghost) ? 2.0 : 1.0;
-        if constexpr (R > 1) {
-          // (copies a field at a time, by memcpy: GCC turns element loops into scalar
-          // moves and dst[l] = src[l % W] into gathers. Only the double j sums that the
-          // passes write, force and virial, are zeroed and folded: these copies, zeroing
-          // and folds are a large share of this loop's time, doc/performance.md sec. 6)
-          for (int f = 0; f < NF; ++f)
-            for (int h = 0; h < R; ++h) std::memcpy(&jexp[f][h * W], pbt + f * W, sizeof(T) * W);
-          for (int k = 0; k < 3; ++k)
-            for (int h = 0; h < R; ++h)
-              std::memcpy(&jxp[k][h * W], pb + (X + k) * W, sizeof(double) * W);
-          for (int k = 0; k < NA; ++k)
-            if (k < ADRHO || k >= QA) std::memset(&jt[k][0], 0, sizeof(double) * P);
-        }
+          if (q + 1 < qe) prefetch_j(s, tdata, s.jc[q + 1]);
+        const bool ghost = B >= s.nclocal;
+        const ClusterPair cp = {cutsqa[s.ctype[B]], (NEWTON || !ghost) ? 2.0 : 1.0, B == A,
+                                ghost, NEWTON && s.jrule[q]};
+        if constexpr (R > 1) expand_j<R, NA, QA>(pbt, pb, jexp, jxp, jt);
         if constexpr (MIX)
           for (int k = 0; k < NJQ; ++k)
             for (int l = 0; l < P; ++l) jtq[k][l] = T(0.0);
@@ -287,226 +528,45 @@ namespace pairkernel {
         const double *__restrict jx = R > 1 ? &jxp[0][0] : pb + X * W;
         double *__restrict jdst = R > 1 ? &jt[0][0] : ab;
         // j sum k in [ADRHO, AV): jqdst[(k - ADRHO) * P + l] (MIX: jtq; otherwise jdst's)
-        using TQ = std::conditional_t<MIX, T, double>;
         TQ *__restrict jqdst;
         if constexpr (MIX)
           jqdst = &jtq[0][0];
         else
           jqdst = jdst + ADRHO * P;
 
-        // the passes to run: those whose i atoms some lane of B can reach (B's bounding
-        // box is this step's) and, under the ghost rule, that do not lie above all of B
-        // in x. PICK: the W atoms of A tested at once, without branches, and the set bits
-        // run in turn; otherwise a test and a branch per pass (which each loop uses:
-        // the faster one, doc/performance.md section 5)
         const double *bx = s.cbox + (std::size_t) 6 * B;
         unsigned run = 0;
-        if constexpr (PICK) {
-          // (B's box in locals: read through bx, GCC reloads it in the lane loop)
-          const double bb[6] = {bx[0], bx[1], bx[2], bx[3], bx[4], bx[5]};
-          alignas(64) double reach[W];
-#pragma omp simd
-          for (int l = 0; l < W; ++l) {    // (padding atoms are far from every box)
-            const double xi0 = pa[X * W + l];
-            reach[l] = (box_gap2(xi0, pa[(X + 1) * W + l], pa[(X + 2) * W + l], bb) < cs) &
-                    !(rule & (xi0 > bb[3]))
-                ? 1.0
-                : 0.0;
-          }
-          for (int l = 0; l < W; ++l) run |= (unsigned) (reach[l] != 0.0) << l;
-          if (R > 1) run = (run | (run >> 1)) & 0x55u;    // pass p: atoms 2p and 2p + 1
-        }
+        if constexpr (PICK) run = pick_passes<R>(pa, bx, cp.cs, cp.rule);
         for (int it = 0; PICK ? run != 0 : it < npass; ++it) {
           int p = it;
           if constexpr (PICK) {
             p = __builtin_ctz(run) / R;
             run &= run - 1;
-          } else {
-            bool reach = false;
-            for (int h = 0; h < R; ++h) {
-              const int ai = R * p + h;
-              const double xi0 = pa[X * W + ai];
-              reach = reach || (box_gap2(xi0, pa[(X + 1) * W + ai], pa[(X + 2) * W + ai], bx) < cs &&
-                                !(rule && xi0 > bx[3]));
-            }
-            if (!reach) continue;
-          }
+          } else if (!pass_reaches<R>(pa, p, bx, cp.cs, cp.rule))
+            continue;
           const int a = R * p;    // the pass's first i atom
           const T *__restrict isrc = R > 1 ? &iexp[p][0][0] : pat + a;
           const double *__restrict ix = R > 1 ? &ixp[p][0][0] : pa + X * W + a;
-          double(&ib)[NA][P] = ia[p];
-          // i sum k in [ADRHO, AV): ibq[(k - ADRHO) * P + l] (MIX: iaq; otherwise ib's)
+          // i sum k in [ADRHO, AV): ibq[(k - ADRHO) * P + l] (MIX: iaq; otherwise ia's)
           TQ *__restrict ibq;
           if constexpr (MIX) {
             ibq = &iaq[p][0][0];
             qrun |= 1u << a;
           } else
-            ibq = &ib[ADRHO][0];
+            ibq = &ia[p][ADRHO][0];
           // the j cluster's bases, opaque (see opaque())
           const T *__restrict jsl = opaque(jsrc);
           const double *__restrict jxl = opaque(jx);
           double *__restrict jdl = opaque(jdst);
           TQ *__restrict jql = opaque(jqdst);
-          // the self pair's upper triangle, compared in doubles: an int lane test
-          // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
-          const double lmin = self ? a + 0.5 : -(double) W;
-          const double imax = na - a - 0.5;    // R > 1: lanes of an i atom past na are off
-          auto I = [isrc](int f, int l) -> T { return isrc[f * IS + l * IL]; };
-          auto J = [jsl](int f, int l) -> T { return jsl[f * P + l]; };
-
-#pragma omp simd
-          for (int l = 0; l < nl; ++l) {
-            const double xi0 = ix[l * IL], xi1 = ix[IS + l * IL], xi2 = ix[2 * IS + l * IL];
-            const double xj0 = jxl[l], xj1 = jxl[P + l], xj2 = jxl[2 * P + l];
-            const double x0 = xi0 - xj0, x1 = xi1 - xj1, x2 = xi2 - xj2;
-            const double rsq = x0 * x0 + x1 * x1 + x2 * x2;
-            // bitwise & and |, not && and ||: no branches in the loop body
-            const bool above =
-                (xj0 > xi0) | ((xj0 == xi0) & ((xj1 > xi1) | ((xj1 == xi1) & (xj2 >= xi2))));
-            const bool m = (rsq < cs) & (DLANE[l] > lmin) & (!rule | above) &
-                (R == 1 || IOFF[l] < imax);
-            const T y0 = x0, y1 = x1, y2 = x2;    // the separation in T
-            // |G r|^2 and G^T G r, both sides
-            const T mi0 = I(GG, l) * y0 + I(GG + 3, l) * y1 + I(GG + 4, l) * y2;
-            const T mi1 = I(GG + 3, l) * y0 + I(GG + 1, l) * y1 + I(GG + 5, l) * y2;
-            const T mi2 = I(GG + 4, l) * y0 + I(GG + 5, l) * y1 + I(GG + 2, l) * y2;
-            const T e2i = y0 * mi0 + y1 * mi1 + y2 * mi2;
-            const T mj0 = J(GG, l) * y0 + J(GG + 3, l) * y1 + J(GG + 4, l) * y2;
-            const T mj1 = J(GG + 3, l) * y0 + J(GG + 1, l) * y1 + J(GG + 5, l) * y2;
-            const T mj2 = J(GG + 4, l) * y0 + J(GG + 5, l) * y1 + J(GG + 2, l) * y2;
-            const T e2j = y0 * mj0 + y1 * mj1 + y2 * mj2;
-            const bool ini = m & (e2i <= ec2), inj = m & (e2j <= ec2);    // ordered: SSE2 has no vector "unordered >="
-            lsum[0][l] += m ? wcount : 0.0;
-            lsum[1][l] += (ini | inj) ? wcount : 0.0;
-            // gradW = -4 alpha W |eta|^2 G^T G r on each side (kernel_side of asph_math.h)
-            const T ei = T(-4.0) * aW * I(WN, l) * math::exp_nonpos(-aW * e2i * e2i) * e2i;
-            const T ej = T(-4.0) * aW * J(WN, l) * math::exp_nonpos(-aW * e2j * e2j) * e2j;
-            const T wi = ini ? ei : T(0.0), wj = inj ? ej : T(0.0);
-            const T gg0 = T(0.5) * (wi * mi0 + wj * mj0);
-            const T gg1 = T(0.5) * (wi * mi1 + wj * mj1);
-            const T gg2 = T(0.5) * (wi * mi2 + wj * mj2);
-            const T w0 = I(V, l) - J(V, l), w1 = I(V + 1, l) - J(V + 1, l),
-                    w2 = I(V + 2, l) - J(V + 2, l);
-            const T mi = I(M, l), mjm = J(M, l), irhoi = I(IRHO, l), irhoj = J(IRHO, l);
-            const T mrhoi = I(MRHO, l);
-            const T vg = w0 * gg0 + w1 * gg1 + w2 * gg2;
-            // eq. 12 (visc_Pi_pair / visc_Pi_pair_dissipative of asph_math.h)
-            const T vs = PAPER ? w0 * y0 + w1 * y1 + w2 * y2 : vg;
-            const T vei = w0 * (I(G, l) * y0 + I(G + 1, l) * y1 + I(G + 2, l) * y2) +
-                w1 * (I(G + 3, l) * y0 + I(G + 4, l) * y1 + I(G + 5, l) * y2) +
-                w2 * (I(G + 6, l) * y0 + I(G + 7, l) * y1 + I(G + 8, l) * y2);
-            const T vej = w0 * (J(G, l) * y0 + J(G + 1, l) * y1 + J(G + 2, l) * y2) +
-                w1 * (J(G + 3, l) * y0 + J(G + 4, l) * y1 + J(G + 5, l) * y2) +
-                w2 * (J(G + 6, l) * y0 + J(G + 7, l) * y1 + J(G + 8, l) * y2);
-            // mu = v.eta / (|eta|^2 + eps^2) on both sides with one division
-            const T di = e2i + eps2, dj = e2j + eps2, dij = T(1.0) / (di * dj);
-            T mui = vei * dj * dij, muj = vej * di * dij;
-            if (!PAPER) mui = -std::fabs(mui), muj = -std::fabs(muj);
-            const T cij = T(0.5) * (I(C, l) + J(C, l));
-            const T Pv = T(0.5) * ((-aPi * cij * mui + bPi * mui * mui) * irhoi +
-                                   (-aPi * cij * muj + bPi * muj * muj) * irhoj);
-            const T Pi = (PAPER ? vs < T(0.0) : vs > T(0.0)) ? Pv : T(0.0);
-            // A = sr_i + sr_j - Pi I (symmetric), Ag = A g
-            const T Axx = I(SR, l) + J(SR, l) - Pi, Ayy = I(SR + 1, l) + J(SR + 1, l) - Pi,
-                    Azz = I(SR + 2, l) + J(SR + 2, l) - Pi;
-            const T Axy = I(SR + 3, l) + J(SR + 3, l), Axz = I(SR + 4, l) + J(SR + 4, l),
-                    Ayz = I(SR + 5, l) + J(SR + 5, l);
-            const T Ag0 = Axx * gg0 + Axy * gg1 + Axz * gg2;
-            const T Ag1 = Axy * gg0 + Ayy * gg1 + Ayz * gg2;
-            const T Ag2 = Axz * gg0 + Ayz * gg1 + Azz * gg2;
-            const T vAg = w0 * Ag0 + w1 * Ag1 + w2 * Ag2;
-            // i side: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
-            // (mixed: the pair's force m_i m_j A g itself, so that j gets exactly minus
-            // what i gets; double keeps m_i for the end, as the results have always been)
-            ib[AF][l] += (MIX ? mi * mjm : mjm) * Ag0;
-            ib[AF + 1][l] += (MIX ? mi * mjm : mjm) * Ag1;
-            ib[AF + 2][l] += (MIX ? mi * mjm : mjm) * Ag2;
-            // (sums of [ADRHO, AV) as offsets from ADRHO: QU = du, QL = L)
-            TQ *__restrict iq = ibq + l;
-            iq[0] += mjm * vg;
-            iq[QU * P] += T(-0.5) * mjm * vAg;
-            const T cL = -J(MRHO, l);
-            iq[QL * P] += cL * w0 * gg0, iq[(QL + 1) * P] += cL * w0 * gg1;
-            iq[(QL + 2) * P] += cL * w0 * gg2, iq[(QL + 3) * P] += cL * w1 * gg0;
-            iq[(QL + 4) * P] += cL * w1 * gg1, iq[(QL + 5) * P] += cL * w1 * gg2;
-            iq[(QL + 6) * P] += cL * w2 * gg0, iq[(QL + 7) * P] += cL * w2 * gg1;
-            iq[(QL + 8) * P] += cL * w2 * gg2;
-            // j side (masked lanes add zeros; a ghost j without newton gets nothing,
-            // its own rank computes the pair again)
-            const T mm = mjm * mi;
-            const T jw = (NEWTON || !ghost) ? T(1.0) : T(0.0);
-            // viscous heating of the pair, m_i du_i + m_j du_j from the Pi term alone:
-            // mm Pi vg / 2 on each side (the j side only where this rank adds it)
-            lsum[2][l] += (T(0.5) + T(0.5) * jw) * mm * Pi * vg;
-            double *__restrict jd = jdl + l;
-            TQ *__restrict jq = jql + l;    // jq[(k - ADRHO) * P]: j sum k in [ADRHO, AV)
-            jd[AF * P] -= jw * mm * Ag0;
-            jd[(AF + 1) * P] -= jw * mm * Ag1;
-            jd[(AF + 2) * P] -= jw * mm * Ag2;
-            jq[0] += jw * mi * vg;
-            jq[QU * P] += jw * T(-0.5) * mi * vAg;
-            const T c0 = -jw * mrhoi * w0, c1 = -jw * mrhoi * w1, c2 = -jw * mrhoi * w2;
-            jq[QL * P] += c0 * gg0, jq[(QL + 1) * P] += c0 * gg1;
-            jq[(QL + 2) * P] += c0 * gg2, jq[(QL + 3) * P] += c1 * gg0;
-            jq[(QL + 4) * P] += c1 * gg1, jq[(QL + 5) * P] += c1 * gg2;
-            jq[(QL + 6) * P] += c2 * gg0, jq[(QL + 7) * P] += c2 * gg1;
-            jq[(QL + 8) * P] += c2 * gg2;
-            if constexpr (VIRIAL) {
-              // r (x) f of the pair, f = m_i m_j Ag on i; half to each side (the i side
-              // times m_i below), the j side where this rank adds it (ev_tally_xyz)
-              const T v0 = y0 * Ag0, v1 = y1 * Ag1, v2 = y2 * Ag2, v3 = y0 * Ag1,
-                      v4 = y0 * Ag2, v5 = y1 * Ag2;
-              const T hi_ = T(0.5) * mjm, hj = T(0.5) * jw * mm;
-              ib[AV][l] += hi_ * v0, ib[AV + 1][l] += hi_ * v1, ib[AV + 2][l] += hi_ * v2;
-              ib[AV + 3][l] += hi_ * v3, ib[AV + 4][l] += hi_ * v4, ib[AV + 5][l] += hi_ * v5;
-              jd[AV * P] += hj * v0, jd[(AV + 1) * P] += hj * v1;
-              jd[(AV + 2) * P] += hj * v2, jd[(AV + 3) * P] += hj * v3;
-              jd[(AV + 4) * P] += hj * v4, jd[(AV + 5) * P] += hj * v5;
-            }
-          }
+          lane_pass<NEWTON, VIRIAL, VISC, T, R>(cp, a, na, ix, isrc, jxl, jsl, ia[p], ibq, jdl,
+                                                jql, lsum, prm);
         }
-        if constexpr (R > 1) {    // the j sums of the passes into the cluster's lanes
-          auto fold = [&](int k) {
-#pragma omp simd
-            for (int l = 0; l < W; ++l) ab[k * W + l] += jt[k][l] + jt[k][W + l];
-          };
-          for (int k = 0; k < ADRHO; ++k) fold(k);
-          for (int k = QA; k < NA; ++k) fold(k);
-        }
+        fold_j<MIX, R, NA, QA>(ab, jt, jtq);
         if constexpr (MIX)
-          for (int k = 0; k < NJQ; ++k)
-#pragma omp simd
-            for (int l = 0; l < W; ++l) {
-              // (R > 1: the two halves added in float first, one convert instead of two)
-              if constexpr (R > 1)
-                ab[(ADRHO + k) * W + l] += (double) (jtq[k][l] + jtq[k][W + l]);
-              else
-                ab[(ADRHO + k) * W + l] += (double) jtq[k][l];
-            }
-        if constexpr (MIX)
-          if ((q - qb) % QFLUSH == QFLUSH - 1 || q == qe - 1) {
-            for (; qrun != 0; qrun &= qrun - 1) {
-              const int p = __builtin_ctz(qrun) / R;
-              for (int k = 0; k < NJQ; ++k)
-                for (int l = 0; l < P; ++l) {
-                  ia[p][ADRHO + k][l] += (double) iaq[p][k][l];
-                  iaq[p][k][l] = T(0.0);
-                }
-            }
-          }
+          if ((q - qb) % QFLUSH == QFLUSH - 1 || q == qe - 1) flush_i<R, T>(qrun, ia, iaq);
       }
-      // the i side, summed over the lanes (force = m a: init_style insists on units
-      // where ftm2v = 1)
-      double *ai = acc + (std::size_t) A * NACC * W;
-      for (int a = 0; a < na; ++a) {
-        const double mi = pa[M * W + a];
-        const int p = a / R, h = a % R;
-        for (int k = 0; k < NA; ++k) {
-          double sum = 0.0;
-          for (int l = 0; l < W; ++l) sum += ia[p][k][h * W + l];
-          ai[k * W + a] += ((k < ADRHO && !MIX) || k >= AV ? mi : 1.0) * sum;
-        }
-      }
+      reduce_i<MIX, R, NA>(acc + (std::size_t) A * NACC * W, pa, na, ia);
     }
     double sum[3] = {0.0, 0.0, 0.0};
     for (int k = 0; k < 3; ++k)

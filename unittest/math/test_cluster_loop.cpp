@@ -1,11 +1,11 @@
 // Unit test of the vectorised pair loop of pair_style asph (pair_asph_kernel.h) over
 // the cluster list (pair_asph_cluster.cpp), without LAMMPS: the loop's f, drho/dt,
-// du/dt, L and per-pair virial against a direct pair sum with the Eigen helpers of
-// asph_math.h. Runs whichever loop the CPU picks (or $ASPHTRIBO_ISA names); on aarch64
-// (tools/cross-test-aarch64.sh) that is the generic loop. Each test states the bug it
-// catches.
+// du/dt, L and per-pair virial against a direct pair sum with the Eigen reference
+// (asph_pair_reference.h). Runs whichever loop the CPU picks (or $ASPHTRIBO_ISA
+// names); on aarch64 (tools/cross-test-aarch64.sh) that is the generic loop. Each
+// test states the bug it catches.
 
-#include "asph_math.h"
+#include "asph_pair_reference.h"
 #include "asph_pair_math.h"
 #include "pair_asph_cluster.h"
 

@@ -1,7 +1,8 @@
 // Unit tests of the ASPH kernel (eq. 10, 11) and of the SPH sums built on it (eq. 1, 5, 15).
-// No LAMMPS: asph_math.h only. Each test states the bug it catches.
+// No LAMMPS: asph_math.h and the pair reference (asph_pair_reference.h) only. Each test
+// states the bug it catches.
 
-#include "asph_math.h"
+#include "asph_pair_reference.h"
 
 #include <gtest/gtest.h>
 

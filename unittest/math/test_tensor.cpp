@@ -1,8 +1,9 @@
 // Unit tests of the tensor math of ASPH-TRIBO: layout, orientation (eq. 7-9), G evolution
 // (eq. 4-6), Jaumann stress rate (eq. 14-16), EOS and viscosity (eq. 12-13), pair rates
-// (eq. 1-3). No LAMMPS: asph_math.h only. Each test states the bug it catches.
+// (eq. 1-3). No LAMMPS: asph_math.h and the pair reference (asph_pair_reference.h) only.
+// Each test states the bug it catches.
 
-#include "asph_math.h"
+#include "asph_pair_reference.h"
 
 #include <gtest/gtest.h>
 
@@ -377,7 +378,7 @@ TEST(Viscosity, AnisotropicPositivePiCanDoPositiveWork)
   EXPECT_LT(du_pair, 0.0);
 }
 
-// The dissipative form (the package's default, asph_math.h): for random anisotropic G_i != G_j,
+// The dissipative form (the package's default): for random anisotropic G_i != G_j,
 // random r and v, Pi_ij >= 0 and the viscous heating of the pair, 1/2 m Pi v_ij.grad_i W_ij,
 // is never negative; on the two counter-examples above it heats. Catches a form that only
 // moves the switch (no -|mu|) or only takes -|mu| (old switch).

@@ -1,0 +1,226 @@
+// Unit test of the pair evaluator of pair_style asph (asph_pair_eval.h), pair by pair,
+// against the Eigen reference (asph_pair_reference.h): the kernel and its gradient on
+// both sides, the artificial viscosity in both forms, A_ij g and the pair's dv, drho, du
+// and L on both atoms, in double and in float (precision mixed). No LAMMPS. Each test
+// states the bug it catches.
+
+#include "asph_pair_eval.h"
+#include "asph_pair_reference.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace am = asphtribo::math;
+namespace pe = asphtribo::paireval;
+using am::Mat3;
+using am::Vec3;
+
+namespace {
+
+constexpr double ALPHA_W = 0.1, H_CR = 1.4, A_PI = 2.0, B_PI = 5.0, EPS = 0.01;
+
+// one atom of a pair: what the reference takes, and the evaluator's values from it
+struct Atom {
+  Mat3 G, sr;    // sr = sigma/rho^2
+  Vec3 v;
+  double rho, c, m;
+};
+
+Atom random_atom(std::mt19937 &gen)
+{
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Atom a;
+  const Mat3 Q =
+      Eigen::AngleAxisd(3.0 * U(gen), Vec3(U(gen), U(gen), U(gen)).normalized()).toRotationMatrix();
+  const Vec3 ev(0.2 + 0.1 * U(gen), 0.2 + 0.1 * U(gen), 0.15 + 0.1 * U(gen));
+  a.G = am::symmetrize(Q.transpose() * ev.asDiagonal() * Q);
+  a.rho = 2.2 * (1.0 + 0.05 * U(gen));
+  const double p = am::eos_pressure(H_CR, a.rho, 10.0 * (1.0 + 0.5 * U(gen)));
+  a.c = am::eos_sound_speed(H_CR, a.rho, p);
+  Mat3 S;
+  for (int k = 0; k < 9; ++k) S(k / 3, k % 3) = 5.0 * U(gen);
+  a.sr = am::stress_over_rho2(p, am::symmetrize(S), a.rho);
+  a.v = Vec3(U(gen), U(gen), U(gen));
+  a.m = 1.0 + 0.2 * U(gen);
+  return a;
+}
+
+// the evaluator's side of an atom, rounded to T
+template <typename T> pe::Side<T> side(const Atom &a, double norm)
+{
+  const Mat3 gg = a.G.transpose() * a.G;
+  const int ab[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  pe::Side<T> s;
+  for (int k = 0; k < 6; ++k) {
+    s.gg_[k] = T(gg(ab[k][0], ab[k][1]));
+    s.sr_[k] = T(a.sr(ab[k][0], ab[k][1]));
+  }
+  for (int k = 0; k < 9; ++k) s.g_[k] = T(a.G(k / 3, k % 3));
+  s.wn_ = T(norm * a.G.determinant());
+  s.c_ = T(a.c);
+  s.irho_ = T(1.0 / a.rho);
+  for (int k = 0; k < 3; ++k) s.v_[k] = T(a.v[k]);
+  return s;
+}
+
+double abs_norm(const Mat3 &A, const Vec3 &g) { return (A.cwiseAbs() * g.cwiseAbs()).norm(); }
+
+// |got - want| within tol of the scale of the term (the sum of the magnitudes it is
+// made of, so that a cancellation does not ask float for more than it can give)
+void expect_near_scaled(double got, double want, double scale, double tol, const char *what,
+                        int pair)
+{
+  EXPECT_LE(std::fabs(got - want), tol * scale)
+      << what << " of pair " << pair << ": " << got << " vs " << want << " (scale " << scale << ")";
+}
+
+template <typename T, pe::Visc VISC> void compare_pairs(double tol)
+{
+  constexpr bool PAPER = VISC == pe::Visc::paper;
+  const am::KernelParams kp = am::kernel_params(ALPHA_W);
+  const am::ViscParams vp = {A_PI, B_PI, EPS};
+  const pe::Params<T> prm = {T(ALPHA_W), T(kp.eta_cut * kp.eta_cut), T(A_PI), T(B_PI),
+                             T(EPS * EPS)};
+  std::mt19937 gen(PAPER ? 31u : 32u);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int in_kernel = 0, one_side = 0, viscous = 0, skipped = 0;
+  const int npairs = 2000;
+  for (int n = 0; n < npairs; ++n) {
+    const Atom i = random_atom(gen), j = random_atom(gen);
+    // r out to beyond the longest semi-axis (eta_cut / 0.05), so that some pairs are
+    // within one side's kernel only and some within none
+    const Vec3 r = Vec3(U(gen), U(gen), U(gen)).normalized() * 40.0 * std::fabs(U(gen));
+    const T y[3] = {T(r[0]), T(r[1]), T(r[2])};
+    const Vec3 rt(y[0], y[1], y[2]);    // the separation the evaluator sees
+    const am::KernelSide si = am::kernel_side(kp, i.G, i.G.determinant(), rt);
+    const am::KernelSide sj = am::kernel_side(kp, j.G, j.G.determinant(), rt);
+    const am::KernelPair k = am::kernel_pair(si, sj);
+    const Vec3 vij = i.v - j.v;
+    // near the viscosity switch, float's rounding of the inputs may switch otherwise
+    const double vs = PAPER ? vij.dot(rt) : vij.dot(k.gradW);
+    if (sizeof(T) < sizeof(double) && std::fabs(vs) < 1e-4 * vij.norm() * (PAPER ? rt.norm() : k.gradW.norm())) {
+      ++skipped;
+      continue;
+    }
+    const double Pi = PAPER ? am::visc_Pi_pair(vp, vij, rt, si.eta, sj.eta, i.c, j.c, i.rho, j.rho)
+                            : am::visc_Pi_pair_dissipative(vp, vij, k.gradW, si.eta, sj.eta, i.c,
+                                                           j.c, i.rho, j.rho);
+    const Mat3 A = am::pair_tensor(i.sr, j.sr, Pi);
+
+    const pe::Terms<T> t =
+        pe::pair_eval<T, VISC>(true, y[0], y[1], y[2], side<T>(i, kp.norm), side<T>(j, kp.norm), prm);
+
+    const bool ini = si.eta2 <= kp.eta_cut * kp.eta_cut, inj = sj.eta2 <= kp.eta_cut * kp.eta_cut;
+    in_kernel += ini || inj;
+    one_side += ini != inj;
+    viscous += (ini || inj) && Pi != 0.0;
+    // (a pair at the edge of a kernel may be in or out in float)
+    const double edge = std::min(std::fabs(si.eta2 / (kp.eta_cut * kp.eta_cut) - 1.0),
+                                 std::fabs(sj.eta2 / (kp.eta_cut * kp.eta_cut) - 1.0));
+    if (sizeof(T) < sizeof(double) && edge < 1e-4) continue;
+    EXPECT_EQ(t.kernel, ini || inj) << "pair " << n;
+    if (!(ini || inj)) {
+      EXPECT_EQ(t.W, T(0.0));
+      for (int d = 0; d < 3; ++d) EXPECT_EQ(t.g[d], T(0.0)) << "pair " << n;
+      EXPECT_EQ(t.Pi * t.vg, T(0.0));
+      continue;
+    }
+
+    const double sg = 0.5 * (si.gradW.norm() + sj.gradW.norm());
+    expect_near_scaled(t.W, k.W, 0.5 * (si.W + sj.W), tol, "W_ij", n);
+    for (int d = 0; d < 3; ++d) expect_near_scaled(t.g[d], k.gradW[d], sg, tol, "grad W", n);
+    for (int d = 0; d < 3; ++d) EXPECT_EQ(t.v[d], T(i.v[d]) - T(j.v[d]));
+    // Pi: scale from the magnitudes of its terms on both sides
+    auto pi_scale = [&](const Vec3 &eta, double rho) {
+      const double mu = std::fabs(am::visc_mu(vij, eta, EPS));
+      return (A_PI * 0.5 * (i.c + j.c) * mu + B_PI * mu * mu) / rho;
+    };
+    const double sPi = 0.5 * (pi_scale(si.eta, i.rho) + pi_scale(sj.eta, j.rho));
+    expect_near_scaled(t.Pi, Pi, sPi, tol, "Pi_ij", n);
+    // A_ij g, scaled by |sr_i| + |sr_j| + |Pi| (entry-wise) times |g|
+    const Mat3 Aabs = i.sr.cwiseAbs() + j.sr.cwiseAbs() + std::fabs(Pi) * Mat3::Identity();
+    const double sAg = abs_norm(Aabs, k.gradW);
+    // the pair's rates of both atoms from the terms, as the loop forms them
+    const Vec3 Ag(t.Ag[0], t.Ag[1], t.Ag[2]);
+    const Vec3 fi = am::pair_accel(j.m, A, k.gradW), fj = -am::pair_accel(i.m, A, k.gradW);
+    for (int d = 0; d < 3; ++d) {
+      expect_near_scaled(j.m * Ag[d], fi[d], j.m * sAg, tol, "dv_i/dt", n);
+      expect_near_scaled(-i.m * Ag[d], fj[d], i.m * sAg, tol, "dv_j/dt", n);
+    }
+    const double sv = vij.cwiseAbs().dot(k.gradW.cwiseAbs());
+    expect_near_scaled(j.m * t.vg, am::pair_drho(j.m, vij, k.gradW), j.m * sv, tol, "drho_i/dt", n);
+    expect_near_scaled(i.m * t.vg, am::pair_drho(i.m, vij, k.gradW), i.m * sv, tol, "drho_j/dt", n);
+    const double svAg = (vij.cwiseAbs().transpose() * Aabs * k.gradW.cwiseAbs())(0);
+    expect_near_scaled(T(-0.5) * T(j.m) * t.vAg, am::pair_du(j.m, vij, A, k.gradW), 0.5 * j.m * svAg,
+                       tol, "du_i/dt", n);
+    expect_near_scaled(T(-0.5) * T(i.m) * t.vAg, am::pair_du(i.m, vij, A, k.gradW), 0.5 * i.m * svAg,
+                       tol, "du_j/dt", n);
+    const Mat3 Li = am::pair_velgrad(j.m, j.rho, vij, k.gradW);
+    const Mat3 Lj = am::pair_velgrad(i.m, i.rho, vij, k.gradW);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const double s = std::fabs(vij[a]) * sg;
+        expect_near_scaled(-(j.m / j.rho) * t.v[a] * t.g[b], Li(a, b), j.m / j.rho * s, tol, "L_i", n);
+        expect_near_scaled(-(i.m / i.rho) * t.v[a] * t.g[b], Lj(a, b), i.m / i.rho * s, tol, "L_j", n);
+      }
+  }
+  // the sample covers both kernels, one side only, none, and both viscosity branches
+  EXPECT_GT(in_kernel, npairs / 4);
+  EXPECT_GT(one_side, npairs / 50);
+  EXPECT_LT(in_kernel, npairs - npairs / 20);
+  EXPECT_GT(viscous, in_kernel / 10);
+  EXPECT_LT(viscous, in_kernel - in_kernel / 10);
+  EXPECT_LT(skipped, npairs / 100);
+}
+
+}    // namespace
+
+// Catches: any term of the evaluator (kernel side or its cut, gradient, mu, the
+// viscosity switch or sign of either form, c_ij, the stress tensor, A g, v.g, v.A g)
+// differing from the reference formula, in double to round-off.
+TEST(PairEval, MatchesReferenceDoubleDissipative)
+{
+  compare_pairs<double, pe::Visc::dissipative>(1e-12);
+}
+TEST(PairEval, MatchesReferenceDoublePaper) { compare_pairs<double, pe::Visc::paper>(1e-12); }
+
+// Catches: a term of the float evaluator (precision mixed) beyond float round-off: a
+// constant or an intermediate that needs double, a float overflow or underflow in the
+// kernel's exp.
+TEST(PairEval, MatchesReferenceFloatDissipative)
+{
+  compare_pairs<float, pe::Visc::dissipative>(2e-5);
+}
+TEST(PairEval, MatchesReferenceFloatPaper) { compare_pairs<float, pe::Visc::paper>(2e-5); }
+
+// Catches: a masked lane (in = false: out of the cutoff, the self pair's lower
+// triangle, a ghost pair of the other rank) adding anything: the loop adds every
+// lane's terms unconditionally.
+TEST(PairEval, MaskedPairAddsExactZeros)
+{
+  const am::KernelParams kp = am::kernel_params(ALPHA_W);
+  std::mt19937 gen(33u);
+  const Atom i = random_atom(gen), j = random_atom(gen);
+  for (int paper = 0; paper < 2; ++paper) {
+    const pe::Params<double> prm = {ALPHA_W, kp.eta_cut * kp.eta_cut, A_PI, B_PI, EPS * EPS};
+    const pe::Side<double> si = side<double>(i, kp.norm), sj = side<double>(j, kp.norm);
+    const pe::Terms<double> t =
+        paper ? pe::pair_eval<double, pe::Visc::paper>(false, 0.3, -0.2, 0.1, si, sj, prm)
+              : pe::pair_eval<double, pe::Visc::dissipative>(false, 0.3, -0.2, 0.1, si, sj, prm);
+    EXPECT_FALSE(t.kernel);
+    EXPECT_EQ(t.W, 0.0);
+    EXPECT_EQ(t.vg, 0.0);
+    EXPECT_EQ(t.vAg, 0.0);
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_EQ(t.g[d], 0.0);
+      EXPECT_EQ(t.Ag[d], 0.0);
+    }
+    // (Pi itself may be > 0 in the printed form, whose switch is v.r: it multiplies g)
+    if (!paper) {
+      EXPECT_EQ(t.Pi, 0.0);
+    }
+  }
+}
