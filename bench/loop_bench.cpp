@@ -7,8 +7,8 @@
 // than a LAMMPS run, so that two builds of the loop can be told apart
 // (bench/loop_bench.py interleaves them).
 //
-//   asph_loop_bench [CUT_UM [PRECISION [REPS]]]   PRECISION: double | mixed
-//   ASPHTRIBO_ISA=avx512|avx2|baseline picks the loop, as for pair_style asph.
+//   asph_loop_bench [CUT_UM [PRECISION [REPS [ISA]]]]   PRECISION: double | mixed
+//   ISA: auto (default) | avx512 | avx2 | baseline, as pair_style asph's keyword isa
 
 #include "asph_math.h"
 #include "pair_asph_cluster.h"
@@ -58,7 +58,16 @@ int main(int argc, char **argv)
   }
   const int reps = argc > 3 ? std::atoi(argv[3]) : 5;
   if (!(cut > 0.0) || reps < 1) {
-    std::fprintf(stderr, "usage: asph_loop_bench [CUT_UM > 0 [double|mixed [REPS >= 1]]]\n");
+    std::fprintf(stderr, "usage: asph_loop_bench [CUT_UM > 0 [double|mixed [REPS >= 1 "
+                 "[auto|avx512|avx2|baseline]]]]\n");
+    return 2;
+  }
+  const char *isa = argc > 4 ? argv[4] : "auto";
+  const int loop = pk::find_cluster_loop(isa);
+  if (loop < 0) {
+    std::fprintf(stderr, "asph_loop_bench: isa %s %s\n", isa,
+                 loop == pk::LOOP_UNKNOWN ? "must be auto, avx512, avx2 or baseline"
+                                          : "is a loop that this CPU or build cannot run");
     return 2;
   }
 
@@ -127,7 +136,7 @@ int main(int argc, char **argv)
     std::fill(acc.begin(), acc.end(), 0.0);
     cnt = {0.0, 0.0, 0.0};
     const auto t0 = std::chrono::steady_clock::now();
-    pk::run_cluster_loop(1, 0, 0, mixed, s, 0, cl.nclocal, acc.data(), cnt);
+    pk::run_cluster_loop(loop, 1, 0, 0, mixed, s, 0, cl.nclocal, acc.data(), cnt);
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   const double pairs = 0.5 * cnt.cut;
@@ -145,7 +154,7 @@ int main(int argc, char **argv)
   }
   std::printf("loop %s precision %s cut %g um: %d atoms, %.0f pairs, %ld of %ld passes run "
               "(%.3f), lanes of those holding a pair %.3f\n",
-              pk::cluster_loop_isa(), mixed ? "mixed" : "double", cut, n, pairs, run, listed,
+              pk::cluster_loop_name(loop), mixed ? "mixed" : "double", cut, n, pairs, run, listed,
               (double) run / listed, pairs / (pk::W * (double) run));
   std::printf("time %.4f s (min of %d)  %.2f ns per pass run  %.3f ns per pair  "
               "sum of f %.2e %.2e %.2e  hash %016llx\n",

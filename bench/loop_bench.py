@@ -10,7 +10,8 @@ pair and its speed-up against the first build.
 To compare a change: build the bench of the old commit in a worktree
 (git worktree add /tmp/old REV; cmake -S /tmp/old -B /tmp/old/b ...; cmake --build
 /tmp/old/b --target asph_loop_bench) and pass both binaries. Each run is a fresh process
-(the loop's ISA is picked once per process, from $ASPHTRIBO_ISA); runs of the same
+(the loop's ISA is its fourth argument; binaries built before that took it from
+$ASPHTRIBO_ISA, which is set too, so that they can still be compared); runs of the same
 case follow each other in turn, so that the machine's slow spells hit every build alike.
 """
 
@@ -27,8 +28,8 @@ LINE = re.compile(r"loop (\S+) precision (\S+) cut \S+ um: \d+ atoms, (\d+) pair
 
 def run(binary, isa, cut, precision, reps):
     env = dict(os.environ, ASPHTRIBO_ISA=isa)
-    out = subprocess.run([binary, str(cut), precision, str(reps)], capture_output=True, text=True,
-                         env=env, check=True).stdout
+    out = subprocess.run([binary, str(cut), precision, str(reps), isa], capture_output=True,
+                         text=True, env=env, check=True).stdout
     m = LINE.search(out)
     if not m:
         sys.exit(f"loop_bench.py: unexpected output of {binary}:\n{out}")
@@ -60,7 +61,8 @@ def main():
                 t0 = best[a.binaries[0]]["t"]
                 for b in a.binaries:
                     r = best[b]
-                    # a CPU without the ISA falls back: say which loop ran
+                    # (a binary built before the ISA argument falls back on a CPU without
+                    # the ISA: say which loop ran)
                     print(f"| {r['isa']} | {prec} | {cut:g} | {b} | {r['fill']:.3f} | {r['t']:.4f} | "
                           f"{1e9 * r['t'] / r['run']:.2f} | {1e9 * r['t'] / r['pairs']:.3f} | "
                           f"{t0 / r['t']:.3f} |", flush=True)

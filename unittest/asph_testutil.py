@@ -37,12 +37,17 @@ def _cpu_flags():
     return set()
 
 
-# the vector loops of pair_style asph that this CPU can run, widest (the default) first;
-# ASPHTRIBO_ISA=<name> picks one, and one the CPU lacks is an error (doc/pair_asph.md)
+# the vector loops of pair_style asph that this CPU can run, widest (isa auto) first;
+# `pair_style asph ... isa <name>` picks one, and one the CPU lacks is an error
+# (doc/pair_asph.md)
 _FLAGS = _cpu_flags()
 ISAS = [i for i, ok in [("avx512", "avx512f" in _FLAGS),
                         ("avx2", "avx2" in _FLAGS and "fma" in _FLAGS),
                         ("baseline", True)] if ok]
+# the isa keyword's value in the laws' tests (test_conservation, test_pair_reference,
+# test_kinematics): test_every_loop.py runs them again with each narrower loop by
+# setting this for its child pytest (a variable of the tests; pair asph reads none)
+TEST_ISA = os.environ.get("ASPHTRIBO_TEST_ISA", "auto")
 
 
 def _local_rows_extract_atom():
@@ -177,8 +182,8 @@ def run_smooth_example(workdir, args=(), np=1, inp="in.smooth", log="log.run", t
                        env=None):
     """Run examples/smooth's input (or another, e.g. ../common/in.resume) in `workdir`
     with copies of its data files, the shared inputs of examples/common and the
-    material file; `args` are NAME VALUE pairs for -var, `env` is added to the
-    environment (e.g. ASPHTRIBO_ISA). Returns the log's path; asserts the run succeeded."""
+    material file; `args` are NAME VALUE pairs for -var (e.g. isa avx2), `env` is added
+    to the environment. Returns the log's path; asserts the run succeeded."""
     import shutil
     src = SOURCE or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     ex = os.path.join(src, "examples")

@@ -13,6 +13,8 @@
 #define ASPHTRIBO_ASPH_COMPAT_H
 
 #include "comm.h"
+#include "error.h"
+#include "lammps.h"
 #include "fix.h"
 #include "neigh_request.h"
 #include "neighbor.h"
@@ -83,6 +85,24 @@ namespace compat {
     req->full = 1;
     req->cut = 1;
     req->cutoff = cutoff + neighbor->skin;
+#endif
+  }
+
+  // a yes/no argument: LAMMPS' utils::logical (2022+), or the same rule and message
+  // for 2021, which lacks it (yes, on, true, 1 and no, off, false, 0)
+  inline bool logical(const char *file, int line, const std::string &text,
+                      LAMMPS_NS::LAMMPS *lmp)
+  {
+#if ASPHTRIBO_LAMMPS_2022
+    return LAMMPS_NS::utils::logical(file, line, text, false, lmp) != 0;
+#else
+    for (const char *yes : {"yes", "on", "true", "1"})
+      if (text == yes) return true;
+    for (const char *no : {"no", "off", "false", "0"})
+      if (text == no) return false;
+    lmp->error->all(file, line, "Expected boolean parameter instead of '{}' in input script or "
+                    "data file", text);
+    return false;
 #endif
   }
 

@@ -6,9 +6,7 @@
 #ifndef ASPHTRIBO_ASPH_PARAMS_H
 #define ASPHTRIBO_ASPH_PARAMS_H
 
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
 namespace asphtribo {
@@ -67,47 +65,14 @@ namespace params {
     return -1;
   }
 
-  // the whole string as a number (inf and nan included): true and `out`
-  inline bool parse_number(const std::string &s, double &out)
-  {
-    char *end = nullptr;
-    out = std::strtod(s.c_str(), &end);
-    return !s.empty() && end && *end == '\0';
-  }
-
-  // "" if `value` is valid for parameter k (stored in out), else what is wrong
-  inline std::string check_value(int k, const std::string &value, double &out)
+  // "" if the number v is in the range of parameter k, else what is wrong
+  inline std::string check_range(int k, double v)
   {
     const ParamSpec &p = param_specs[k];
-    if (!parse_number(value, out)) return "is not a number";
-    if (!std::isfinite(out)) return "is not finite";
-    if (p.strict ? out > p.lower : out >= p.lower) return "";
+    if (p.strict ? v > p.lower : v >= p.lower) return "";
     char buf[32];
     snprintf(buf, sizeof(buf), "must be %s %g", p.strict ? ">" : ">=", p.lower);
     return buf;
-  }
-
-  // a LAMMPS type range: "3", "*", "2*", "*4", "2*4"; false if malformed or
-  // outside 1..ntypes
-  inline bool parse_type_range(const std::string &s, int ntypes, int &lo, int &hi)
-  {
-    auto number = [](const std::string &t, int &v) {
-      if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos)
-        return false;
-      v = std::atoi(t.c_str());
-      return true;
-    };
-    const auto star = s.find('*');
-    if (star == std::string::npos) {
-      if (!number(s, lo)) return false;
-      hi = lo;
-    } else {
-      lo = 1;
-      hi = ntypes;
-      if (star > 0 && !number(s.substr(0, star), lo)) return false;
-      if (star + 1 < s.size() && !number(s.substr(star + 1), hi)) return false;
-    }
-    return lo >= 1 && hi <= ntypes && lo <= hi;
   }
 
 }    // namespace params

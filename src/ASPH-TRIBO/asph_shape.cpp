@@ -2,6 +2,8 @@
 
 #include "asph_shape.h"
 
+#include "asph_args.h"
+#include "asph_compat.h"
 #include "asph_math.h"
 
 #include "atom.h"
@@ -12,24 +14,17 @@
 #include "utils.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
+#include <string>
 
 using namespace LAMMPS_NS;
 namespace am = asphtribo::math;
 
-/* ----------------------------------------------------------------------
-   a finite number, or an error that names the command, the quantity and the text
-------------------------------------------------------------------------- */
-
+// a finite number (LAMMPS' utils::numeric), or an error naming the command, the
+// quantity and the text
 double ASPHShape::number(const char *what, const char *str)
 {
-  char *end = nullptr;
-  const double v = strtod(str, &end);
-  if (end == str || *end != '\0')
-    error->all(FLERR, "asph_shape: {} = '{}' is not a number", what, str);
-  if (!std::isfinite(v)) error->all(FLERR, "asph_shape: {} = '{}' must be finite", what, str);
-  return v;
+  return asphtribo::args::finite_numeric(FLERR, lmp, std::string("asph_shape: ") + what, str);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -76,12 +71,7 @@ void ASPHShape::command(int narg, char **arg)
       if (u_value < 0.0) error->all(FLERR, "asph_shape: u = {} must be >= 0", text);
       set_u = true;
     } else {
-      if (!strcmp(text, "yes"))
-        set_x0 = true;
-      else if (!strcmp(text, "no"))
-        set_x0 = false;
-      else
-        error->all(FLERR, "asph_shape: x0 = '{}' must be yes or no", text);
+      set_x0 = asphtribo::compat::logical(FLERR, text, lmp);
     }
   }
 

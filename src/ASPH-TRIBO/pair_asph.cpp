@@ -5,6 +5,7 @@
 
 #include "pair_asph.h"
 
+#include "asph_args.h"
 #include "asph_compat.h"
 #include "asph_files.h"
 #include "asph_layout.h"
@@ -65,12 +66,11 @@ PairASPH::PairASPH(LAMMPS *lmp) : Pair(lmp)
   cdataf = nullptr;
   cdata_size = tbuf_stride = cdataf_size = 0;
   tbuf_threads = 0;
-#if defined(_OPENMP)
-  // threads only on request: with one MPI rank per core the default would oversubscribe
-  nthreads = getenv("OMP_NUM_THREADS") ? std::max(1, omp_get_max_threads()) : 1;
-#else
+  isa = "auto";
+  loop = pk::find_cluster_loop(isa);
+  threads_keyword = 0;
   nthreads = 1;
-#endif
+  warned_threads = 0;
 }
 
 PairASPH::~PairASPH()
@@ -320,7 +320,7 @@ void PairASPH::loop_clusters(const pk::Setup &ks, int need_virial, double *acc, 
   for (int c = 0; c < nchunk; ++c) {
     const int lo = c * chunk, hi = std::min(cl.nclocal, lo + chunk);
     pk::Counts one = {0.0, 0.0, 0.0};
-    pk::run_cluster_loop(newton_pair, paper, need_virial, mixed, ks, lo, hi, acc, one);
+    pk::run_cluster_loop(loop, newton_pair, paper, need_virial, mixed, ks, lo, hi, acc, one);
     cnt.cut += one.cut;
     cnt.kernel += one.kernel;
     cnt.visc += one.visc;
@@ -442,10 +442,8 @@ void PairASPH::report(const double *semi_axis)
                  smax, par.eta_cut, all[0] / n, all[1] / n);
   utils::logmesg(lmp,
                  "pair_style asph: {:.0f} cluster pairs of {} atoms, {:.1f}% of the lanes "
-                 "evaluated hold a pair within the cutoff; vector loop: {}, precision {}\n",
-                 all[4], pk::W, all[3] > 0.0 ? 100.0 * 0.5 * all[0] / all[3] : 0.0,
-                 pk::cluster_loop_isa(),
-                 par.precision == pp::PRECISION_MIXED ? "mixed" : "double");
+                 "evaluated hold a pair within the cutoff\n",
+                 all[4], pk::W, all[3] > 0.0 ? 100.0 * 0.5 * all[0] / all[3] : 0.0);
   for (int i = 1; i <= ntypes; ++i)
     for (int j = i; j <= ntypes; ++j) {
       if (!setflag[i][j]) continue;
@@ -466,18 +464,26 @@ void PairASPH::report(const double *semi_axis)
 void PairASPH::settings(int narg, char **arg)
 {
   par = pp::DEFAULTS;
-  // $ASPHTRIBO_PRECISION = mixed: the default of keyword precision (to run the tests and
-  // benchmarks in mixed precision, as $ASPHTRIBO_ISA picks the loop); the keyword wins
-  const char *prec_env = getenv("ASPHTRIBO_PRECISION");
-  if (prec_env && strcmp(prec_env, "mixed") == 0) par.precision = pp::PRECISION_MIXED;
+  isa = "auto";
+  loop = pk::find_cluster_loop(isa);
+  threads_keyword = 0;
+  // settings that environment variables made in earlier versions: keywords now
+  if (comm->me == 0) {
+    const char *const moved[][2] = {{"ASPHTRIBO_PRECISION", "precision"}, {"ASPHTRIBO_ISA", "isa"}};
+    for (const auto &m : moved)
+      if (getenv(m[0]))
+        error->warning(FLERR, "pair_style asph: the environment variable {} is not read (it is "
+                       "ignored): use the keyword {} of pair_style asph", m[0], m[1]);
+  }
   int seen[pp::NPARAM] = {0};
   int nfile = 0;
   for (int i = 0; i < narg; i += 2) {
     const std::string key = arg[i];
-    if (key != "file" && key != "visc" && key != "precision" && pp::param_index(key) < 0)
+    if (key != "file" && key != "visc" && key != "precision" && key != "isa" &&
+        key != "threads" && pp::param_index(key) < 0)
       error->all(FLERR,
                  "pair_style asph: unknown keyword '{}' (known: alpha_W h_cr alpha_Pi beta_Pi "
-                 "eps shear eta_cut visc precision file)",
+                 "eps shear eta_cut visc precision isa threads file)",
                  key);
     if (i + 1 >= narg) error->all(FLERR, "pair_style asph: keyword {} needs a value", key);
     if (key == "file") {
@@ -486,25 +492,11 @@ void PairASPH::settings(int narg, char **arg)
     }
   }
   for (int i = 0; i < narg; i += 2) {
-    if (strcmp(arg[i], "visc") == 0) {
-      const std::string form = arg[i + 1];
-      if (form == "dissipative")
-        par.visc = pp::VISC_DISSIPATIVE;
-      else if (form == "paper")
-        par.visc = pp::VISC_PAPER;
-      else
-        error->all(FLERR, "pair_style asph: visc = '{}' must be dissipative or paper", form);
-    } else if (strcmp(arg[i], "precision") == 0) {
-      const std::string form = arg[i + 1];
-      if (form == "double")
-        par.precision = pp::PRECISION_DOUBLE;
-      else if (form == "mixed")
-        par.precision = pp::PRECISION_MIXED;
-      else
-        error->all(FLERR, "pair_style asph: precision = '{}' must be double or mixed", form);
-    } else if (strcmp(arg[i], "file") != 0) {
-      set_param(arg[i], arg[i + 1], "pair_style asph");
-    }
+    if (strcmp(arg[i], "file") == 0) continue;
+    if (pp::param_index(arg[i]) >= 0)
+      set_param(arg[i], arg[i + 1]);
+    else
+      set_option(arg[i], arg[i + 1]);
   }
 
   if (par.shear < 0.0)
@@ -512,13 +504,56 @@ void PairASPH::settings(int narg, char **arg)
   if (par.eta_cut < 0.0) par.eta_cut = am::default_eta_cut(par.alpha_W);
 }
 
-void PairASPH::set_param(const std::string &key, const std::string &value, const std::string &where)
+// a parameter of the model (pp::param_specs), read by LAMMPS' utils::numeric
+void PairASPH::set_param(const std::string &key, const char *value)
 {
   const int k = pp::param_index(key);
-  double v = 0.0;
-  const std::string why = pp::check_value(k, value, v);
-  if (!why.empty()) error->all(FLERR, "{}: {} = '{}' {}", where, key, value, why);
+  const double v = asphtribo::args::finite_numeric(FLERR, lmp, "pair_style asph: " + key, value);
+  const std::string why = pp::check_range(k, v);
+  if (!why.empty()) error->all(FLERR, "pair_style asph: {} = '{}' {}", key, value, why);
   par.*(pp::param_specs[k].member) = v;
+}
+
+// the keywords that take a word or a count: visc, precision, isa, threads
+void PairASPH::set_option(const std::string &key, const char *value)
+{
+  const std::string word = value;
+  if (key == "visc") {
+    if (word == "dissipative")
+      par.visc = pp::VISC_DISSIPATIVE;
+    else if (word == "paper")
+      par.visc = pp::VISC_PAPER;
+    else
+      error->all(FLERR, "pair_style asph: visc = '{}' must be dissipative or paper", word);
+  } else if (key == "precision") {
+    if (word == "double")
+      par.precision = pp::PRECISION_DOUBLE;
+    else if (word == "mixed")
+      par.precision = pp::PRECISION_MIXED;
+    else
+      error->all(FLERR, "pair_style asph: precision = '{}' must be double or mixed", word);
+  } else if (key == "isa") {
+    // a loop asked for runs or the input stops: never a narrower one in its place
+    const int id = pk::find_cluster_loop(word);
+    if (id == pk::LOOP_UNKNOWN)
+      error->all(FLERR, "pair_style asph: isa = '{}' must be auto, avx512, avx2 or baseline",
+                 word);
+    if (id == pk::LOOP_UNSUPPORTED)
+      error->all(FLERR, "pair_style asph: isa = '{}' names a vector loop that this CPU or this "
+                 "build cannot run (isa auto takes the widest one that runs here: {})",
+                 word, pk::cluster_loop_name(pk::find_cluster_loop("auto")));
+    isa = word;
+    loop = id;
+  } else if (key == "threads") {
+    const int n = utils::inumeric(FLERR, value, false, lmp);
+    if (n < 1) error->all(FLERR, "pair_style asph: threads = '{}' must be an integer >= 1", word);
+#if !defined(_OPENMP)
+    if (n > 1)
+      error->all(FLERR, "pair_style asph: threads = {} needs OpenMP, which this build of "
+                 "ASPH-TRIBO does not have", n);
+#endif
+    threads_keyword = n;
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -557,8 +592,18 @@ void PairASPH::read_material(const std::string &file, int *seen)
           error->one(FLERR, "pair_style asph: material file {}: unknown entry '{}'", file, key);
         if (seen[k])
           error->one(FLERR, "pair_style asph: material file {}: {} given twice", file, key);
+        // LAMMPS' reading of a number in a potential file (ValueTokenizer::next_double)
         double v = 0.0;
-        const std::string why = pp::check_value(k, value, v);
+        try {
+          v = ValueTokenizer(value).next_double();
+        } catch (TokenizerException &) {
+          error->one(FLERR, "pair_style asph: material file {}: {} = '{}' is not a number", file,
+                     key, value);
+        }
+        if (!std::isfinite(v))
+          error->one(FLERR, "pair_style asph: material file {}: {} = '{}' is not a finite number",
+                     file, key, value);
+        const std::string why = pp::check_range(k, v);
         if (!why.empty())
           error->one(FLERR, "pair_style asph: material file {}: {} = '{}' {}", file, key, value,
                      why);
@@ -590,12 +635,11 @@ void PairASPH::coeff(int narg, char **arg)
   if (!allocated) allocate();
 
   int ilo, ihi, jlo, jhi;
-  for (int k = 0; k < 2; ++k)
-    if (!pp::parse_type_range(arg[k], atom->ntypes, k ? jlo : ilo, k ? jhi : ihi))
-      error->all(FLERR, "pair_coeff for pair_style asph: bad atom type (range) '{}' (types 1-{})",
-                 arg[k], atom->ntypes);
-  double cut_one = 0.0;
-  if (!pp::parse_number(arg[2], cut_one) || !(cut_one > 0.0) || !std::isfinite(cut_one))
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double cut_one =
+      asphtribo::args::finite_numeric(FLERR, lmp, "pair_coeff for pair_style asph: cutoff", arg[2]);
+  if (!(cut_one > 0.0))
     error->all(FLERR, "pair_coeff for pair_style asph: cutoff = '{}' must be a number > 0", arg[2]);
 
   int count = 0;
@@ -621,14 +665,6 @@ void PairASPH::init_style()
     error->all(FLERR, "pair_style asph requires ghost velocities: use comm_modify vel yes");
   if (domain->dimension != 3)
     error->all(FLERR, "pair_style asph is 3-d only (the kernel normalisation of eq. 10)");
-  // a loop asked for by $ASPHTRIBO_ISA runs or the run stops: the loop is picked when
-  // the library loads and falls back to a narrower one if the CPU lacks that ISA
-  const char *isa = getenv("ASPHTRIBO_ISA");
-  if (isa && *isa && strcmp(isa, pk::cluster_loop_isa()) != 0)
-    error->all(FLERR,
-               "pair_style asph: ASPHTRIBO_ISA = '{}' names no vector loop that this CPU and "
-               "build can run (known: avx512, avx2, baseline; unset, the widest one runs)",
-               isa);
   if (force->ftm2v != 1.0 || force->nktv2p != 1.0 || force->mvv2e != 1.0)
     error->all(FLERR,
                "pair_style asph needs units in which force = mass length/time^2 and pressure = "
@@ -650,6 +686,34 @@ void PairASPH::init_style()
                "list takes every atom of its types)");
   clist_ncalls = -1;
   diagnose = 1;
+
+  pick_threads();
+  if (comm->me == 0)
+    utils::logmesg(lmp, "pair_style asph: vector loop: {}, precision {}, {} OpenMP thread(s) "
+                   "per MPI rank (isa {}; threads {})\n", pk::cluster_loop_name(loop),
+                   par.precision == pp::PRECISION_MIXED ? "mixed" : "double", nthreads, isa,
+                   threads_keyword ? "from keyword threads" : "as LAMMPS counts them");
+}
+
+// the pair loop's OpenMP threads: keyword threads, else LAMMPS' count per MPI rank
+// (comm->nthreads: package omp or -pk omp, or OMP_NUM_THREADS as read by a LAMMPS
+// built with OpenMP; 1 in a LAMMPS built without)
+void PairASPH::pick_threads()
+{
+#if defined(_OPENMP)
+  nthreads = threads_keyword ? threads_keyword : std::max(1, comm->nthreads);
+#else
+  nthreads = 1;
+#endif
+  // OMP_NUM_THREADS asks for threads that a LAMMPS without OpenMP does not give
+  const char *env = getenv("OMP_NUM_THREADS");
+  if (!threads_keyword && comm->nthreads == 1 && env && atoi(env) > 1 && !warned_threads) {
+    warned_threads = 1;
+    if (comm->me == 0)
+      error->warning(FLERR, "pair_style asph: OMP_NUM_THREADS = {} but LAMMPS runs 1 thread per "
+                     "MPI rank (a LAMMPS built without OpenMP does not read the variable): the "
+                     "pair loop runs on 1 thread; the keyword threads sets its count", env);
+  }
 }
 
 double PairASPH::init_one(int i, int j)

@@ -87,7 +87,12 @@ class PairASPH : public Pair {
   double *tbuf;               // per-thread accumulators, nthreads x tbuf_stride
   size_t tbuf_stride;
   int tbuf_threads;
-  int nthreads;               // OpenMP threads of the pair loop (OMP_NUM_THREADS)
+  // how the pair loop runs (pair_style keywords isa and threads; not in restart files)
+  int loop;                   // vector loop id (pair_asph_cluster.h)
+  std::string isa;            // the keyword's value: auto, avx512, avx2, baseline
+  int threads_keyword;        // threads N, or 0: LAMMPS' count per MPI rank
+  int nthreads;               // OpenMP threads of the pair loop, set in init_style
+  int warned_threads;         // the OMP_NUM_THREADS warning once per pair style
 
   void allocate();
   void grow_peratom();
@@ -106,7 +111,9 @@ class PairASPH : public Pair {
   void check_atoms(double *semi_axis);
   void report(const double *semi_axis);
   void read_material(const std::string &file, int *seen);
-  void set_param(const std::string &key, const std::string &value, const std::string &where);
+  void set_param(const std::string &key, const char *value);
+  void set_option(const std::string &key, const char *value);
+  void pick_threads();
 };
 
 }    // namespace LAMMPS_NS

@@ -8,8 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
-#include <cstring>
 #include <numeric>
 
 namespace asphtribo {
@@ -278,37 +276,60 @@ namespace pairkernel {
 #endif
 
     struct Loops {
-      const char *name;    // the ISA, the same for both precisions
-      LoopFn dbl, mixed;
+      LoopFn dbl, mixed;    // null: not compiled in this build
     };
 
-    // the widest the CPU has, or the one named by $ASPHTRIBO_ISA (avx512, avx2,
-    // baseline; for tests and benchmarks) if the CPU has it
-    Loops pick_loop()
-    {
-      const char *want = getenv("ASPHTRIBO_ISA");
-      auto allowed = [want](const char *isa) { return !want || !*want || !strcmp(want, isa); };
+    // by the ids of pair_asph_cluster.h (LOOP_BASELINE, LOOP_AVX2, LOOP_AVX512)
+    const char *const loop_names[NLOOPS] = {"baseline", "avx2", "avx512"};
+    const Loops loops[NLOOPS] = {
+        {loop_base, loop_base_mixed},
 #if defined(ASPHTRIBO_HAVE_X86_CLONES)
-      __builtin_cpu_init();
-      if (allowed("avx512") && __builtin_cpu_supports("avx512f"))
-        return {"avx512", loop_avx512, loop_avx512_mixed};
-      if (allowed("avx2") && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-        return {"avx2", loop_avx2, loop_avx2_mixed};
+        {loop_avx2, loop_avx2_mixed},
+        {loop_avx512, loop_avx512_mixed},
+#else
+        {nullptr, nullptr},
+        {nullptr, nullptr},
 #endif
-      return {"baseline", loop_base, loop_base_mixed};
-    }
-
-    const Loops loops = pick_loop();
+    };
 
   }    // namespace
 
-  void run_cluster_loop(int newton, int paper, int virial, int mixed, const Setup &s, int lo,
-                        int hi, double *acc, Counts &cnt)
+  // compiled here and the CPU has the instructions
+  unsigned runnable_loops()
   {
-    (mixed ? loops.mixed : loops.dbl)(newton, paper, virial, s, lo, hi, acc, cnt);
+    unsigned mask = 1u << LOOP_BASELINE;
+#if defined(ASPHTRIBO_HAVE_X86_CLONES)
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) mask |= 1u << LOOP_AVX2;
+    if (__builtin_cpu_supports("avx512f")) mask |= 1u << LOOP_AVX512;
+#endif
+    return mask;
   }
 
-  const char *cluster_loop_isa() { return loops.name; }
+  int find_cluster_loop(const std::string &isa, unsigned runnable)
+  {
+    if (isa == "auto") {
+      for (int k = NLOOPS - 1; k > 0; --k)
+        if (runnable >> k & 1u) return k;
+      return LOOP_BASELINE;
+    }
+    for (int k = 0; k < NLOOPS; ++k)
+      if (isa == loop_names[k]) return runnable >> k & 1u ? k : LOOP_UNSUPPORTED;
+    return LOOP_UNKNOWN;
+  }
+
+  int find_cluster_loop(const std::string &isa) { return find_cluster_loop(isa, runnable_loops()); }
+
+  const char *cluster_loop_name(int loop)
+  {
+    return loop >= 0 && loop < NLOOPS ? loop_names[loop] : "none";
+  }
+
+  void run_cluster_loop(int loop, int newton, int paper, int virial, int mixed, const Setup &s,
+                        int lo, int hi, double *acc, Counts &cnt)
+  {
+    (mixed ? loops[loop].mixed : loops[loop].dbl)(newton, paper, virial, s, lo, hi, acc, cnt);
+  }
 
 }    // namespace pairkernel
 }    // namespace asphtribo

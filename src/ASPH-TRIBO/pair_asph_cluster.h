@@ -22,6 +22,7 @@
 #include "pair_asph_kernel.h"
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 namespace asphtribo {
@@ -74,12 +75,22 @@ namespace pairkernel {
   }
 
   // the vectorised loop (pair_asph_kernel.h) compiled for AVX-512, AVX2 + FMA and the
-  // baseline, picked by the CPU's features, or by $ASPHTRIBO_ISA = avx512|avx2|baseline;
+  // baseline (pair_style asph keyword isa). find_cluster_loop: the loop's id for "auto"
+  // (the widest that this CPU and build run), "avx512", "avx2" or "baseline";
+  // LOOP_UNSUPPORTED for a loop that the CPU lacks or the build has not compiled,
+  // LOOP_UNKNOWN for any other name.
+  enum { LOOP_BASELINE = 0, LOOP_AVX2 = 1, LOOP_AVX512 = 2, NLOOPS = 3 };
+  enum { LOOP_UNKNOWN = -1, LOOP_UNSUPPORTED = -2 };
+  int find_cluster_loop(const std::string &isa);
+  // the same for a given set of loops that run (bit k: loop id k), and that set here
+  int find_cluster_loop(const std::string &isa, unsigned runnable);
+  unsigned runnable_loops();
+  const char *cluster_loop_name(int loop);    // "avx512", "avx2" or "baseline"
+  // run loop `loop` (an id from find_cluster_loop) over the owned clusters [lo, hi);
   // virial: also the per-pair virial (accumulators AV); mixed: the per-pair arithmetic
   // in float (Setup::cdataf), the sums in double (drho, du and L after float partial sums)
-  void run_cluster_loop(int newton, int paper, int virial, int mixed, const Setup &s, int lo,
-                        int hi, double *acc, Counts &cnt);
-  const char *cluster_loop_isa();    // "avx512", "avx2" or "baseline" (both precisions)
+  void run_cluster_loop(int loop, int newton, int paper, int virial, int mixed, const Setup &s,
+                        int lo, int hi, double *acc, Counts &cnt);
 
 }    // namespace pairkernel
 }    // namespace asphtribo

@@ -129,14 +129,14 @@ def test_preset_against_the_spring_lag_and_overlap_arithmetic(preset):
 @pytest.mark.parametrize("isa", ISAS[1:])
 def test_preset_reference_log_holds_on_every_loop(preset, isa, tmp_path):
     """The preset's start-up and first 0.015 us of sliding with each narrower vector
-    loop the CPU has (ASPHTRIBO_ISA; the default, widest one made the reference log):
+    loop the CPU has (-var isa; the default, widest one made the reference log):
     every thermo value of the default loop's run on this LAMMPS, row by row, to 1e-7
     relative (or 1e-7 of its column's scale near zero). Measured over the whole 0.1 us
     against the reference log: AVX2 and baseline reproduce the printed 10 digits of
     every column except Q_visc (1e-12 of the run's energies), and its statistics
     exactly. The log must name the loop (one the CPU lacks is an error)."""
     log = slide(str(tmp_path), isa, "reading", "paper-numbers", "load", 284, "slide", 0.02,
-                "rsteps", 0, env={"ASPHTRIBO_ISA": isa})
+                "rsteps", 0, "isa", isa)
     assert set(re.findall(r"vector loop: (\w+)", open(log).read())) == {isa}
     assert_thermo_close(tables(log), tables(preset))
 

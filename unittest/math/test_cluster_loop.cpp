@@ -1,9 +1,9 @@
 // Unit test of the vectorised pair loop of pair_style asph (pair_asph_kernel.h) over
 // the cluster list (pair_asph_cluster.cpp), without LAMMPS: the loop's f, drho/dt,
 // du/dt, L and per-pair virial against a direct pair sum with the Eigen helpers of
-// asph_math.h. Runs whichever loop the CPU picks (or $ASPHTRIBO_ISA names); on aarch64
-// (tools/cross-test-aarch64.sh) that is the generic loop. Each test states the bug it
-// catches.
+// asph_math.h. Runs each loop (isa avx512, avx2, baseline) that this CPU and build run,
+// the others skipped; on aarch64 (tools/cross-test-aarch64.sh) that is the generic loop.
+// Each test states the bug it catches.
 
 #include "asph_math.h"
 #include "asph_pair_math.h"
@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -23,6 +24,8 @@ using am::Mat3;
 using am::Vec3;
 
 namespace {
+
+int loop_id = pk::LOOP_BASELINE;    // the loop under test (fixture ClusterLoop)
 
 struct Atoms {
   int n;
@@ -142,7 +145,7 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial, bool mix
                                cdataf.data(), cutsq);
   std::vector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::W, 0.0);
   pk::Counts cnt = {0.0, 0.0, 0.0};
-  pk::run_cluster_loop(1, paper, virial, mixed, s, 0, cl.nclocal, acc.data(), cnt);
+  pk::run_cluster_loop(loop_id, 1, paper, virial, mixed, s, 0, cl.nclocal, acc.data(), cnt);
 
   Rates r(a.n);
   for (int c = 0; c < cl.nclus; ++c)
@@ -181,7 +184,7 @@ void expect_close(const std::vector<double> &got, const std::vector<double> &wan
   double err = 0.0;
   for (std::size_t k = 0; k < want.size(); ++k) err = std::max(err, std::fabs(got[k] - want[k]));
   EXPECT_LT(err, rtol * scale) << what << ": max error " << err << " of " << scale
-                                << " (loop " << pk::cluster_loop_isa() << ")";
+                                << " (loop " << pk::cluster_loop_name(loop_id) << ")";
 }
 
 // 6 x 5 x 4 atoms: 15 clusters of 8, the cutoff (2.5) cuts through clusters; 7 x 5 x 3:
@@ -230,17 +233,57 @@ void compare_mixed(bool paper, int nx = 6, int ny = 5, int nz = 4)
   }
 }
 
+// each test once per vector loop (by its isa name); a loop that this CPU or build cannot
+// run is skipped
+class ClusterLoop : public ::testing::TestWithParam<const char *> {
+ protected:
+  void SetUp() override
+  {
+    loop_id = pk::find_cluster_loop(GetParam());
+    if (loop_id < 0) GTEST_SKIP() << "this CPU or build cannot run the " << GetParam() << " loop";
+  }
+};
+INSTANTIATE_TEST_SUITE_P(Isa, ClusterLoop, ::testing::Values("avx512", "avx2", "baseline"),
+                         [](const ::testing::TestParamInfo<const char *> &p) {
+                           return std::string(p.param);
+                         });
+
 // Catches: a term of the float loop that differs from the double reference beyond
 // float round-off (a constant left in double is harmless, a wrong one is not), a
 // float block packed wrongly, and momentum no longer conserved pair by pair.
-TEST(ClusterLoop, MixedPrecisionWithinFloatRoundOff) { compare_mixed(false); }
-TEST(ClusterLoop, MixedPrecisionPaperViscosity) { compare_mixed(true); }
-TEST(ClusterLoop, MixedPrecisionPartialCluster) { compare_mixed(false, 7, 5, 3); }
+TEST_P(ClusterLoop, MixedPrecisionWithinFloatRoundOff) { compare_mixed(false); }
+TEST_P(ClusterLoop, MixedPrecisionPaperViscosity) { compare_mixed(true); }
+TEST_P(ClusterLoop, MixedPrecisionPartialCluster) { compare_mixed(false, 7, 5, 3); }
 
 // Catches: any term of the vector loop (kernel gradient, viscosity, stress tensor,
 // velocity gradient, the j side, the virial) differing from the Eigen reference, a
 // pair lost or doubled by the cluster list or the lane masks, and a compiler that
 // vectorises the loop wrongly for the target (the cross test runs this on aarch64).
-TEST(ClusterLoop, MatchesDirectSumDissipative) { compare(false); }
-TEST(ClusterLoop, MatchesDirectSumPaperViscosity) { compare(true); }
-TEST(ClusterLoop, MatchesDirectSumPartialCluster) { compare(false, 7, 5, 3); }
+TEST_P(ClusterLoop, MatchesDirectSumDissipative) { compare(false); }
+TEST_P(ClusterLoop, MatchesDirectSumPaperViscosity) { compare(true); }
+TEST_P(ClusterLoop, MatchesDirectSumPartialCluster) { compare(false, 7, 5, 3); }
+
+// Catches: isa auto taking other than the widest loop that runs, a loop named that
+// cannot run given in place of an error, and an unknown name taken as a loop.
+TEST(ClusterLoopPick, AutoIsTheWidestThatRuns)
+{
+  int widest = pk::LOOP_BASELINE;
+  for (const char *isa : {"avx2", "avx512"})
+    if (pk::find_cluster_loop(isa) >= 0) widest = pk::find_cluster_loop(isa);
+  EXPECT_EQ(pk::find_cluster_loop("auto"), widest);
+  EXPECT_EQ(pk::find_cluster_loop("baseline"), pk::LOOP_BASELINE);
+  for (const char *isa : {"avx512", "avx2"}) {
+    const int id = pk::find_cluster_loop(isa);
+    EXPECT_TRUE(id == pk::LOOP_UNSUPPORTED || std::string(pk::cluster_loop_name(id)) == isa) << isa;
+  }
+  for (const char *isa : {"sse9", "AVX2", "", "avx512 "})
+    EXPECT_EQ(pk::find_cluster_loop(isa), pk::LOOP_UNKNOWN) << "'" << isa << "'";
+  // CPUs without AVX-512, and without AVX2 too (bit k: loop k runs)
+  const unsigned no512 = 1u << pk::LOOP_BASELINE | 1u << pk::LOOP_AVX2, base = 1u;
+  EXPECT_EQ(pk::find_cluster_loop("auto", no512), pk::LOOP_AVX2);
+  EXPECT_EQ(pk::find_cluster_loop("avx512", no512), pk::LOOP_UNSUPPORTED);
+  EXPECT_EQ(pk::find_cluster_loop("avx2", no512), pk::LOOP_AVX2);
+  EXPECT_EQ(pk::find_cluster_loop("auto", base), pk::LOOP_BASELINE);
+  EXPECT_EQ(pk::find_cluster_loop("avx2", base), pk::LOOP_UNSUPPORTED);
+  EXPECT_EQ(pk::find_cluster_loop("baseline", base), pk::LOOP_BASELINE);
+}

@@ -8,7 +8,7 @@ mixed (doc/pair_asph.md, Precision)."""
 import numpy as np
 import pytest
 
-from asph_testutil import free_block, new_lammps
+from asph_testutil import TEST_ISA, free_block, new_lammps
 
 MASS = 1.061      # pg; spacing 1 um, so rho = MASS
 MASS2 = 2.3       # the second atom type's mass (two_masses)
@@ -26,7 +26,7 @@ def block(n=(6, 6, 6), g=0.8, pair="shear 100", u0=10.0, vamp=0.5, seed=1, pertu
     if two_masses:
         setup = setup.replace("create_box 1 box", "create_box 2 box") + \
             f"mass 2 {MASS2}\nset type 1 type/fraction 2 0.5 4711\n"
-    lmp.commands_string(f"""{setup}pair_style asph {pair} precision {prec}
+    lmp.commands_string(f"""{setup}pair_style asph {pair} precision {prec} isa {TEST_ISA}
 pair_coeff * * {3.5 / (g * (1 - 3 * perturb))}
 fix {FIX} all asph
 {extra}""")

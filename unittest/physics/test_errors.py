@@ -16,6 +16,20 @@ from asph_testutil import expect_error, run_python
 POT = os.path.join(os.environ.get("ASPHTRIBO_SOURCE", ""), "potentials", "SiO2_alpha.asph")
 
 
+def not_a_number(text, kind="floating point"):
+    """LAMMPS' own message (utils::numeric, inumeric) for an argument of pair_style asph
+    or pair_coeff that is not a number; the source file in the message names the style"""
+    return (rf"Expected {kind} parameter instead of '{re.escape(text)}' in input script or "
+            rf"data file.*pair_asph\.cpp")
+
+
+def not_finite(what, text):
+    """a number too large for a double: LAMMPS 2021 reads it as inf (the style's message),
+    LAMMPS 2022+ refuses it in utils::numeric"""
+    return (rf"{what} = '{re.escape(text)}' is not a finite number|Floating point number "
+            rf"{re.escape(text)} in input script or data file is (out of range|invalid)")
+
+
 def base(units="micro", style="asph", ntypes=1, vel=True):
     return f"""units {units}
 atom_style {style}
@@ -43,7 +57,7 @@ CASES = [
     ("alpha_W<0", base() + "pair_style asph shear 1 alpha_W -1",
      r"pair_style asph: alpha_W = '-1' must be > 0", None),
     ("alpha_W nan", base() + "pair_style asph shear 1 alpha_W abc",
-     r"pair_style asph: alpha_W = 'abc' is not a number", None),
+     not_a_number("abc"), None),
     ("h_cr<1", base() + "pair_style asph shear 1 h_cr 0.5",
      r"pair_style asph: h_cr = '0.5' must be >= 1", None),
     ("alpha_Pi<0", base() + "pair_style asph shear 1 alpha_Pi -1",
@@ -55,7 +69,7 @@ CASES = [
     ("shear<0", base() + "pair_style asph shear -5",
      r"pair_style asph: shear = '-5' must be >= 0", None),
     ("shear nan", base() + "pair_style asph shear 1e400",
-     r"pair_style asph: shear = '1e400' is not finite", None),
+     not_finite("pair_style asph: shear", "1e400"), None),
     ("eta_cut=0", base() + "pair_style asph shear 1 eta_cut 0",
      r"pair_style asph: eta_cut = '0' must be > 0", None),
     ("unknown keyword", base() + "pair_style asph shear 1 foo 1",
@@ -70,6 +84,16 @@ CASES = [
      r"pair_style asph: the shear modulus is not set", None),
     ("file twice", base() + f"pair_style asph file {POT} file {POT}",
      r"pair_style asph: keyword file given twice", None),
+    ("isa unknown", base() + "pair_style asph shear 1 isa sse9",
+     r"pair_style asph: isa = 'sse9' must be auto, avx512, avx2 or baseline", None),
+    ("isa no value", base() + "pair_style asph shear 1 isa",
+     r"pair_style asph: keyword isa needs a value", None),
+    ("threads 0", base() + "pair_style asph shear 1 threads 0",
+     r"pair_style asph: threads = '0' must be an integer >= 1", None),
+    ("threads text", base() + "pair_style asph shear 1 threads two",
+     not_a_number("two", "integer"), None),
+    ("threads fraction", base() + "pair_style asph shear 1 threads 1.5",
+     not_a_number("1.5", "integer"), None),
     # the material file
     ("file missing", base() + "pair_style asph file no_such.asph",
      r"pair_style asph: cannot open material file no_such\.asph", None),
@@ -101,13 +125,13 @@ CASES = [
     ("coeff nargs", base() + "pair_style asph shear 1\npair_coeff 1 1",
      r"pair_coeff for pair_style asph: expected 'I J cutoff', got 2", None),
     ("coeff type", base() + "pair_style asph shear 1\npair_coeff 1 2 4.0",
-     r"pair_coeff for pair_style asph: bad atom type \(range\) '2'", None),
+     r"Numeric index 2 is out of bounds \(1-1\)", None),
     ("coeff type text", base() + "pair_style asph shear 1\npair_coeff a 1 4.0",
-     r"pair_coeff for pair_style asph: bad atom type \(range\) 'a'", None),
+     r"Invalid range string: a", None),
     ("coeff cutoff<0", base() + "pair_style asph shear 1\npair_coeff 1 1 -3",
      r"pair_coeff for pair_style asph: cutoff = '-3' must be a number > 0", None),
     ("coeff cutoff text", base() + "pair_style asph shear 1\npair_coeff 1 1 far",
-     r"pair_coeff for pair_style asph: cutoff = 'far' must be a number > 0", None),
+     not_a_number("far"), None),
     # checks at run setup
     ("atom style", base(style="atomic") + "pair_style asph shear 1\npair_coeff 1 1 3\nrun 0",
      r"pair_style asph requires atom_style asph \(not atomic\)", None),
@@ -162,7 +186,7 @@ def test_error_count():
     print(f"{len(CASES) + 1} error cases")
     text = " ".join(c[1] for c in CASES)
     for key in ["alpha_W", "h_cr", "alpha_Pi", "beta_Pi", "eps", "shear", "eta_cut", "file", "visc",
-                "cfl", "dtmax"]:
+                "isa", "threads", "cfl", "dtmax"]:
         assert key in text
     assert len(CASES) >= 40
 

@@ -1,8 +1,8 @@
 """The physics tests of laws on every vector loop of pair_style asph that the CPU can
-run. The other physics tests run in this process with the default (widest) loop, which
-is picked when the library loads; here the laws' tests run again in a child pytest
-with ASPHTRIBO_ISA set to each narrower loop (AVX2, baseline), in both precisions (their
-own `prec` parameter), with the same bounds. A loop the CPU lacks is a LAMMPS error
+run. The other physics tests run with the default loop (isa auto, the widest); here the
+laws' tests run again in a child pytest whose pair_style lines say `isa avx2`, then
+`isa baseline` (asph_testutil.TEST_ISA), in both precisions (their own `prec`
+parameter), with the same bounds. A loop the CPU lacks is a LAMMPS error
 (test_vector_loops.py), so a child that passes ran the loop it asked for.
 
 Catches: a loop compiled for one instruction set that breaks a law (momentum with two
@@ -29,7 +29,7 @@ LAWS = ["test_conservation.py::test_momentum_conserved", "test_pair_reference.py
 def test_laws_on_every_loop(isa):
     p = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"] +
                        [os.path.join(HERE, t) for t in LAWS], cwd=HERE, capture_output=True,
-                       text=True, timeout=600, env={**clean_env(), "ASPHTRIBO_ISA": isa})
+                       text=True, timeout=600, env={**clean_env(), "ASPHTRIBO_TEST_ISA": isa})
     out = p.stdout + p.stderr
     print(out.strip().splitlines()[-1])
     assert p.returncode == 0, out[-4000:]

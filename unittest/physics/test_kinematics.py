@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
 
-from asph_testutil import free_block, new_lammps
+from asph_testutil import TEST_ISA, free_block, new_lammps
 
 MASS = 1.061      # pg; lattice spacing 1 um, so rho = MASS
 FIX = "int"
@@ -24,7 +24,7 @@ PREC = pytest.mark.parametrize("prec", ["double", "mixed"])
 
 def block(n, G0, cut, pair=KINEMATIC, dt=0.01, S0=None, prec="double"):
     lmp = new_lammps()
-    lmp.commands_string(f"""{free_block(n, MASS)}pair_style asph {pair} precision {prec}
+    lmp.commands_string(f"""{free_block(n, MASS)}pair_style asph {pair} precision {prec} isa {TEST_ISA}
 pair_coeff 1 1 {cut}
 fix {FIX} all asph
 timestep {dt}

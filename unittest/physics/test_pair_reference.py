@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
 
-from asph_testutil import new_lammps
+from asph_testutil import TEST_ISA, new_lammps
 
 ALPHA_W, H_CR, ALPHA_PI, BETA_PI, EPS, SHEAR = 0.1, 1.4, 2.0, 5.0, 0.01, 30.0
 ETA_CUT = (math.log(1e6) / ALPHA_W) ** 0.25
@@ -117,7 +117,7 @@ region box block -1 4 -1 4 -1 4
 create_box 2 box
 mass 1 {MASSES[1]}
 mass 2 {MASSES[2]}
-pair_style asph alpha_W {ALPHA_W} h_cr {H_CR} alpha_Pi {ALPHA_PI} beta_Pi {BETA_PI} eps {EPS} shear {SHEAR} visc {visc} precision {prec}
+pair_style asph alpha_W {ALPHA_W} h_cr {H_CR} alpha_Pi {ALPHA_PI} beta_Pi {BETA_PI} eps {EPS} shear {SHEAR} visc {visc} precision {prec} isa {TEST_ISA}
 pair_coeff * * 12.0
 fix int all asph
 timestep 1e-8

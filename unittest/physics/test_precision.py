@@ -10,7 +10,7 @@ import os
 import numpy as np
 import pytest
 
-from asph_testutil import expect_error, run_lmp
+from asph_testutil import ISAS, expect_error, run_lmp
 from test_parallel import DRIVER, FIELDS, load, script_head, write_block
 from asph_testutil import run_python
 
@@ -104,12 +104,21 @@ def test_keyword_checked_and_reported(tmp_path):
                     cwd=str(tmp_path))
         assert p.returncode == 0, p.out[-2000:]
         assert f"precision {prec}" in p.out
-    # $ASPHTRIBO_PRECISION is the default; the keyword wins
+
+
+# Catches: the environment variables that set precision and the vector loop in earlier
+# versions still doing so (a setting that the input does not show), or ignored without
+# a word. They are read no more: keywords only, and a warning says so.
+def test_old_environment_variables_change_nothing(tmp_path):
     p = run_lmp(BLOCK + "pair_style asph shear 100\npair_coeff 1 1 3.0\nfix int all asph\n"
                 "timestep 0.001\nrun 1\n", cwd=str(tmp_path),
-                env={"ASPHTRIBO_PRECISION": "mixed"})
-    assert "precision mixed" in p.out, p.out[-2000:]
-    p = run_lmp(BLOCK + "pair_style asph shear 100 precision double\npair_coeff 1 1 3.0\n"
-                "fix int all asph\ntimestep 0.001\nrun 1\n", cwd=str(tmp_path),
-                env={"ASPHTRIBO_PRECISION": "mixed"})
-    assert "precision double" in p.out, p.out[-2000:]
+                env={"ASPHTRIBO_PRECISION": "mixed", "ASPHTRIBO_ISA": "baseline"})
+    assert p.returncode == 0, p.out[-2000:]
+    assert f"vector loop: {ISAS[0]}, precision double" in p.out, p.out[-2000:]
+    for name, key in (("ASPHTRIBO_PRECISION", "precision"), ("ASPHTRIBO_ISA", "isa")):
+        assert f"WARNING: pair_style asph: the environment variable {name} is not read (it is " \
+               f"ignored): use the keyword {key} of pair_style asph" in p.out, p.out[-2000:]
+    # and no warning without them
+    p = run_lmp(BLOCK + "pair_style asph shear 100\npair_coeff 1 1 3.0\nrun 0\n",
+                cwd=str(tmp_path))
+    assert "environment variable" not in p.out, p.out[-2000:]

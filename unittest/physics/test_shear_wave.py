@@ -13,7 +13,7 @@ MASS, SHEAR, G = 1.061, 100.0, 0.8
 
 def quarter_period(nx, precision=None, dt=0.004, A=0.01, ny=6, nz=6):
     """Time of the first zero of a(t) = sum v_y sin(k x), k = 2 pi / nx, linearly
-    interpolated. precision None: the default ($ASPHTRIBO_PRECISION, else double)."""
+    interpolated. precision None: the default (double)."""
     prec = f" precision {precision}" if precision else ""
     lmp = new_lammps()
     lmp.commands_string(f"""units micro

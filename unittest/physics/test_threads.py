@@ -4,17 +4,19 @@ without fdotr, i.e. newton off) runs on every thread in each ISA's vector loop a
 agrees with LAMMPS' f.r virial.
 
 The system is test_parallel's block (anisotropic, rotated, random S, rho, u, v). The
-thread count comes from OMP_NUM_THREADS (pair_asph.cpp), the loop from ASPHTRIBO_ISA
-(pair_asph_cluster.cpp), each that the CPU has; asking for one it lacks is an error
-(test_vector_loops.py), so the loop named is the loop that ran."""
+thread count comes from the keyword threads (so that the test runs the same in a LAMMPS
+built without OpenMP), the loop from the keyword isa, each that the CPU has; asking
+for one it lacks is an error (test_vector_loops.py), so the loop named is the loop
+that ran. Without the keyword the count is LAMMPS' own (test_thread_count_source)."""
 
 import json
 import os
+import re
 
 import numpy as np
 import pytest
 
-from asph_testutil import ISAS, run_python
+from asph_testutil import ISAS, free_block, run_lmp, run_python
 from test_parallel import DRIVER, FIELDS, assert_same, load, script_head, write_block
 
 VIRIAL_BODY = r'''
@@ -53,20 +55,22 @@ def workdir(tmp_path_factory):
     return d
 
 
-def drive(d, body, threads, np_=1, isa=None):
-    env = {"OMP_NUM_THREADS": str(threads)}
-    if isa:
-        env["ASPHTRIBO_ISA"] = isa
-    p = run_python(DRIVER % {"fields": FIELDS, "body": body}, np=np_, cwd=d, env=env)
+def head(newton, threads, isa="auto"):
+    return script_head(newton, pair=f"pair_style asph shear 100 threads {threads} isa {isa}\n"
+                                    "pair_coeff 1 1 5.0")
+
+
+def drive(d, body, np_=1):
+    p = run_python(DRIVER % {"fields": FIELDS, "body": body}, np=np_, cwd=d)
     assert p.returncode == 0, p.out[-3000:]
     return p
 
 
 def trajectory(d, newton, threads, name):
-    body = f"lmp.commands_string({script_head(newton)!r})\nset_GS()\n" \
+    body = f"lmp.commands_string({head(newton, threads)!r})\nset_GS()\n" \
            f"lmp.command('run 0')\nsave('start_' + {name!r})\n" \
            f"lmp.command('run 20')\nsave({name!r})"
-    drive(d, body, threads)
+    drive(d, body)
     return load(d, name) | {"start": load(d, "start_" + name)}
 
 
@@ -87,10 +91,9 @@ def test_two_threads_same_trajectory(workdir, newton):
         assert np.abs(one[f] - one["start"][f]).max() > 1e-6 * np.abs(one[f]).max(), f
 
 
-def virial(d, newton, threads, isa=None, np_=1):
+def virial(d, newton, threads, isa="auto", np_=1):
     name = f"vir_{newton}_{threads}_{isa}_{np_}.json"
-    head = script_head(newton)
-    drive(d, VIRIAL_BODY % {"head": head, "name": name}, threads, np_, isa)
+    drive(d, VIRIAL_BODY % {"head": head(newton, threads, isa), "name": name}, np_)
     out = json.load(open(os.path.join(d, name)))
     return {k: np.array(v) for k, v in out.items()}
 
@@ -124,3 +127,31 @@ def test_per_pair_virial_two_ranks(workdir, newton):
     scale = np.abs(one["pv"]).max()
     assert np.abs(two["ssum"] + two["pv"]).max() < 1e-10 * scale
     assert np.abs(two["pv"] - one["pv"]).max() < 1e-10 * scale
+
+
+COUNT = re.compile(r"pair_style asph: vector loop: \w+, precision \w+, (\d+) OpenMP thread\(s\) "
+                   r"per MPI rank \(isa auto; threads (from keyword threads|as LAMMPS counts them)\)")
+
+
+# Catches: a default thread count other than LAMMPS' own per MPI rank (comm->nthreads,
+# which LAMMPS prints at the end of a run: package omp or OMP_NUM_THREADS as a LAMMPS
+# built with OpenMP reads it, 1 in one built without), OMP_NUM_THREADS ignored without
+# a word, the keyword not taking precedence, and a log that does not say the count.
+@pytest.mark.parametrize("keyword,env", [("", "2"), ("threads 2", "1"), ("threads 1", "2")])
+def test_thread_count_source(keyword, env, tmp_path):
+    p = run_lmp(free_block(4) + "asph_shape all 0.8 0.8 0.8 0 0 0 rho 1.061 u 10\n"
+                f"pair_style asph shear 100 {keyword}\npair_coeff 1 1 5.0\nfix int all asph\n"
+                "timestep 0.001\nrun 1\n", cwd=str(tmp_path), env={"OMP_NUM_THREADS": env})
+    assert p.returncode == 0, p.out[-2000:]
+    # (a LAMMPS built without OpenMP: "x no OpenMP threads")
+    lammps = re.search(r"MPI tasks x (\d+|no) OpenMP threads", p.out).group(1)
+    lammps = 1 if lammps == "no" else int(lammps)
+    count, source = COUNT.search(p.out).groups()
+    warned = "WARNING: pair_style asph: OMP_NUM_THREADS = 2 but LAMMPS runs 1 thread" in p.out
+    if keyword:
+        assert (int(count), source) == (int(keyword.split()[1]), "from keyword threads")
+        assert not warned
+    else:
+        assert (int(count), source) == (lammps, "as LAMMPS counts them")
+        # a LAMMPS built without OpenMP does not read the variable: said so
+        assert warned == (lammps == 1), p.out[-2000:]

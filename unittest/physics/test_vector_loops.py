@@ -2,16 +2,16 @@
 small fully periodic box whose cutoff reaches over several periodic images, against
 the numpy transcription of test_pair_reference.py summed over the images: every
 ordered pair (i, image of j) within the cutoff once, self-images included. Run for
-each vector loop the CPU has (AVX-512, AVX2, baseline; ASPHTRIBO_ISA), in both
-precisions (`precision double|mixed`) and for newton on and off; a loop the CPU lacks
-(or an unknown name) asked for by ASPHTRIBO_ISA is a LAMMPS error, not a fall-back.
+each vector loop the CPU has (`isa avx512|avx2|baseline`), in both precisions
+(`precision double|mixed`) and for newton on and off; a loop the CPU lacks (or an
+unknown name) asked for by keyword isa is a LAMMPS error, not a fall-back.
 
 Catches: an owned-ghost pair computed on both sides or on neither (the per-lane rule
 or its per-cluster shortcut, e.g. a reversed comparison: errors of order 1), the
 self pair of a cluster counted twice or not at all, a lane of a partly filled cluster
 that adds something, a pair dropped by the bounding-box tests, a loop compiled for
-one instruction set that differs from the others, the dispatch ignoring
-ASPHTRIBO_ISA or falling back silently, a float loop whose error exceeds float
+one instruction set that differs from the others, the dispatch ignoring the
+keyword isa or falling back silently, a float loop whose error exceeds float
 round-off (RTOL; measured: at most 3e-7)."""
 
 import json
@@ -68,8 +68,7 @@ def reference_periodic(c):
 
 
 CHILD = """
-import json, os, re
-os.environ["ASPHTRIBO_ISA"] = {isa!r}    # read when the plugin is loaded
+import json, re
 import numpy as np
 import asphtribo
 from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
@@ -85,7 +84,7 @@ region box block 0 {box} 0 {box} 0 {box}
 create_box 2 box
 mass 1 {m1}
 mass 2 {m2}
-pair_style asph alpha_W 0.1 h_cr 1.4 alpha_Pi 2 beta_Pi 5 eps 0.01 shear 30 precision {prec}
+pair_style asph alpha_W 0.1 h_cr 1.4 alpha_Pi 2 beta_Pi 5 eps 0.01 shear 30 precision {prec} isa {isa}
 pair_coeff * * {cut}
 fix int all asph
 ''')
@@ -145,10 +144,23 @@ def test_loop_matches_image_sum(sys_ref, isa, prec, newton, tmp_path):
 
 # Catches: a loop asked for that does not run (a silent fall-back to a narrower one),
 # and an unknown name taken as the default. On a CPU without AVX-512 (or AVX2) those
-# cases check the error; here every ISA the CPU lacks and a name that exists nowhere.
-@pytest.mark.parametrize("isa", [i for i in ("avx512", "avx2", "sse9") if i not in ISAS])
+# cases check the error; here every ISA the CPU lacks and names that exist nowhere
+# (the choice among the loops alone, for CPUs without them: math.ClusterLoopPick).
+MESSAGE = {"avx512": "names a vector loop that this CPU or this build cannot run",
+           "avx2": "names a vector loop that this CPU or this build cannot run",
+           "sse9": "must be auto, avx512, avx2 or baseline",
+           "AVX2": "must be auto, avx512, avx2 or baseline"}
+
+
+@pytest.mark.parametrize("isa", [i for i in MESSAGE if i not in ISAS])
 def test_loop_the_cpu_cannot_run_is_an_error(sys_ref, isa, tmp_path):
     p = run_child(sys_ref[0], isa, "on", tmp_path, ok=False)
     assert p.returncode != 0 and not (tmp_path / "out.json").exists(), p.out[-2000:]
     log = (tmp_path / "log.child").read_text() + p.out    # (2021: the log; 2025: raised)
-    assert f"pair_style asph: ASPHTRIBO_ISA = '{isa}' names no vector loop" in log, log[-2000:]
+    assert f"pair_style asph: isa = '{isa}' {MESSAGE[isa]}" in log, log[-2000:]
+
+
+# Catches: isa auto not taking the widest loop that runs.
+def test_isa_auto_is_the_widest(sys_ref, tmp_path):
+    got = run_child(sys_ref[0], "auto", "on", tmp_path)
+    assert got["isa"] == ISAS[0]

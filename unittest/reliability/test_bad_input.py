@@ -30,6 +30,7 @@ import shape.test_asph_shape as fshape
 import shape.test_compute_asph_atom as fcomp
 from physics.test_errors import CASES as PHYSICS_CASES, GOOD, PAIR, SHAPE
 from physics.test_errors import base as pbase
+from physics.test_errors import not_a_number as pair_not_a_number
 from tribo.test_errors import CASES as TRIBO_CASES
 from tribo.test_errors import base as tbase
 from tribo.test_errors import not_a_number
@@ -149,17 +150,17 @@ CASES = [
     ("pair: no arguments", pbase() + "pair_style asph",
      r"pair_style asph: the shear modulus is not set", {}),
     ("pair: alpha_W inf", pbase() + "pair_style asph shear 1 alpha_W inf",
-     r"pair_style asph: alpha_W = 'inf' is not finite", {}),
+     pair_not_a_number("inf"), {}),
     ("pair: h_cr nan", pbase() + "pair_style asph shear 1 h_cr nan",
-     r"pair_style asph: h_cr = 'nan' is not finite", {}),
+     pair_not_a_number("nan"), {}),
     ("pair: eta_cut < 0", pbase() + "pair_style asph shear 1 eta_cut -1",
      r"pair_style asph: eta_cut = '-1' must be > 0", {}),
     ("pair: eps text", pbase() + "pair_style asph shear 1 eps tiny",
-     r"pair_style asph: eps = 'tiny' is not a number", {}),
+     pair_not_a_number("tiny"), {}),
     ("pair: alpha_Pi text", pbase() + "pair_style asph shear 1 alpha_Pi two",
-     r"pair_style asph: alpha_Pi = 'two' is not a number", {}),
+     pair_not_a_number("two"), {}),
     ("pair: beta_Pi inf", pbase() + "pair_style asph shear 1 beta_Pi inf",
-     r"pair_style asph: beta_Pi = 'inf' is not finite", {}),
+     pair_not_a_number("inf"), {}),
     ("pair: file no value", pbase() + "pair_style asph file",
      r"pair_style asph: keyword file needs a value", {}),
     ("pair: 2d", "dimension 2\n" + pbase().replace("lattice sc", "lattice sq")
@@ -170,13 +171,13 @@ CASES = [
     ("coeff: cutoff 0", pbase() + "pair_style asph shear 1\npair_coeff 1 1 0",
      r"pair_coeff for pair_style asph: cutoff = '0' must be a number > 0", {}),
     ("coeff: cutoff inf", pbase() + "pair_style asph shear 1\npair_coeff 1 1 inf",
-     r"pair_coeff for pair_style asph: cutoff = 'inf' must be a number > 0", {}),
+     pair_not_a_number("inf"), {}),
     ("coeff: cutoff nan", pbase() + "pair_style asph shear 1\npair_coeff 1 1 nan",
-     r"pair_coeff for pair_style asph: cutoff = 'nan' must be a number > 0", {}),
+     pair_not_a_number("nan"), {}),
     ("coeff: I > J", B2 + "pair_style asph shear 1\npair_coeff 2 1 3",
      r"pair_coeff for pair_style asph: no type pair with I <= J in '2 1'", {}),
     ("coeff: type range", B2 + "pair_style asph shear 1\npair_coeff 1*5 1 3",
-     r"pair_coeff for pair_style asph: bad atom type \(range\) '1\*5'", {}),
+     r"Numeric index 5 is out of bounds \(1-2\)", {}),
     ("coeff: extra argument", pbase() + "pair_style asph shear 1\npair_coeff 1 1 3 4",
      r"pair_coeff for pair_style asph: expected 'I J cutoff', got 4", {}),
     ("material: UNITS real", MATRUN,
@@ -185,8 +186,11 @@ CASES = [
     ("material: empty file", MATRUN, r"pair_style asph: material file mat\.asph has no UNITS: tag",
      {"mat.asph": ""}),
     ("material: shear inf", MATRUN,
-     r"pair_style asph: material file mat\.asph: shear = 'inf' is not finite",
+     r"pair_style asph: material file mat\.asph: shear = 'inf' is not a (finite )?number",
      {"mat.asph": MAT_HEADER + MAT.replace("shear 4.691e7", "shear inf")}),
+    ("material: shear 1e400", MATRUN,
+     r"pair_style asph: material file mat\.asph: shear = '1e400' is not a (finite )?number",
+     {"mat.asph": MAT_HEADER + MAT.replace("shear 4.691e7", "shear 1e400")}),
     ("material: shear < 0", MATRUN,
      r"pair_style asph: material file mat\.asph: shear = '-1' must be >= 0",
      {"mat.asph": MAT_HEADER + MAT.replace("shear 4.691e7", "shear -1")}),
@@ -383,7 +387,7 @@ print("NO ERROR")
 
 
 # the number of cases, as doc/guarantees.md gives it (both change together)
-TOTAL = 236
+TOTAL = 242
 
 
 def test_count(capsys):

@@ -216,6 +216,10 @@ def test_rho_unset_warns():
 # ---------------------------------------------------------------- errors
 
 OK = "asph_shape all 0.2 0.2 0.05 10 25 60"
+# LAMMPS' own messages (utils::numeric, utils::logical) for a value that is not a number
+# or not yes/no
+NOT_A_NUMBER = "Expected floating point parameter instead of '{}' in input script or data file"
+NOT_BOOLEAN = "Expected boolean parameter instead of '{}' in input script or data file"
 ERRORS = [
     # (command after the block, expected ERROR text)
     ("asph_shape all 0.2 0.2 0.05 10 25", "asph_shape: expected group-ID G11 G22 G33"),
@@ -223,20 +227,20 @@ ERRORS = [
     ("asph_shape all 0 0.2 0.05 10 25 60", "asph_shape: G11 = 0 must be > 0"),
     ("asph_shape all 0.2 -0.1 0.05 10 25 60", "asph_shape: G22 = -0.1 must be > 0"),
     ("asph_shape all 0.2 0.2 -1e-3 10 25 60", "asph_shape: G33 = -1e-3 must be > 0"),
-    ("asph_shape all abc 0.2 0.05 10 25 60", "asph_shape: G11 = 'abc' is not a number"),
-    ("asph_shape all 0.2 0.2 0.05x 10 25 60", "asph_shape: G33 = '0.05x' is not a number"),
-    ("asph_shape all 0.2 0.2 inf 10 25 60", "asph_shape: G33 = 'inf' must be finite"),
-    ("asph_shape all 0.2 0.2 0.05 1x 25 60", "asph_shape: phi = '1x' is not a number"),
-    ("asph_shape all 0.2 0.2 0.05 10 nan 60", "asph_shape: psi = 'nan' must be finite"),
-    ("asph_shape all 0.2 0.2 0.05 10 25 deg", "asph_shape: theta = 'deg' is not a number"),
+    ("asph_shape all abc 0.2 0.05 10 25 60", NOT_A_NUMBER.format("abc")),
+    ("asph_shape all 0.2 0.2 0.05x 10 25 60", NOT_A_NUMBER.format("0.05x")),
+    ("asph_shape all 0.2 0.2 inf 10 25 60", NOT_A_NUMBER.format("inf")),
+    ("asph_shape all 0.2 0.2 0.05 1x 25 60", NOT_A_NUMBER.format("1x")),
+    ("asph_shape all 0.2 0.2 0.05 10 nan 60", NOT_A_NUMBER.format("nan")),
+    ("asph_shape all 0.2 0.2 0.05 10 25 deg", NOT_A_NUMBER.format("deg")),
     (OK + " rho 0", "asph_shape: rho = 0 must be > 0"),
     (OK + " rho -2", "asph_shape: rho = -2 must be > 0"),
     (OK + " rho", "asph_shape: keyword 'rho' needs a value"),
-    (OK + " rho two", "asph_shape: rho = 'two' is not a number"),
+    (OK + " rho two", NOT_A_NUMBER.format("two")),
     (OK + " u -0.5", "asph_shape: u = -0.5 must be >= 0"),
     (OK + " u 1 u", "asph_shape: keyword 'u' needs a value"),
-    (OK + " u none", "asph_shape: u = 'none' is not a number"),
-    (OK + " x0 maybe", "asph_shape: x0 = 'maybe' must be yes or no"),
+    (OK + " u none", NOT_A_NUMBER.format("none")),
+    (OK + " x0 maybe", NOT_BOOLEAN.format("maybe")),
     (OK + " x0", "asph_shape: keyword 'x0' needs a value"),
     (OK + " temp 300", "asph_shape: unknown keyword 'temp'"),
 ]
