@@ -41,7 +41,7 @@ target_compile_options(asphtribo_objs PRIVATE -Wall -Wextra -Wno-unused-paramete
 # FP operations may be speculated; results are unchanged (LAMMPS enables no FP traps)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO/pair_asph_cluster.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
-# OpenMP threads in pair_style asph (doc/performance.md); OMP_NUM_THREADS sets the count
+# OpenMP threads in pair_style asph (doc/pair_asph.md, Threads: LAMMPS' count or keyword threads)
 find_package(OpenMP)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(asphtribo_objs PUBLIC OpenMP::OpenMP_CXX)

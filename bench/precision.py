@@ -3,8 +3,9 @@
 print their errors (unittest/physics: momentum drift, energy error and its dt^2
 scaling, the affine velocity gradient and continuity, uniform compression, the
 rigid rotation of S and G, the integrator's order, the pair rates against the
-model's equations), run once with each precision ($ASPHTRIBO_PRECISION, the default
-of the keyword), their printed numbers side by side, and which tests pass.
+model's equations), run once with each precision (the tests' own precision parameter,
+and ASPHTRIBO_TEST_PRECISION for the tests without one: unittest/asph_testutil.py),
+their printed numbers side by side, and which tests pass.
 
     bench/precision.py BUILD_DIR [--tests FILES] [--friction US] [--np N]
                                                (run on purpose, not by ctest)
@@ -35,7 +36,7 @@ TESTS = ["physics/test_conservation.py", "physics/test_kinematics.py",
 
 def run(build, prec, tests):
     env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_"))}
-    env.update(ASPHTRIBO_PRECISION=prec, OMP_NUM_THREADS="1",
+    env.update(ASPHTRIBO_TEST_PRECISION=prec, OMP_NUM_THREADS="1",
                OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1",
                ASPHTRIBO_LMP_ASPH=os.path.join(build, "lmp_asph"),
@@ -68,11 +69,9 @@ def friction(build, prec, us, np_, work):
     """The examples/smooth paper-numbers reading slid `us` us; its log's path."""
     sys.path.insert(0, os.path.join(SRC, "unittest"))
     os.environ.update(ASPHTRIBO_LMP_ASPH=os.path.join(build, "lmp_asph"),
-                      ASPHTRIBO_SOURCE=SRC, ASPHTRIBO_BUILD=build, ASPHTRIBO_PRECISION=prec,
-                      OMP_NUM_THREADS="1")
+                      ASPHTRIBO_SOURCE=SRC, ASPHTRIBO_BUILD=build, OMP_NUM_THREADS="1")
     from asph_testutil import run_smooth_example
-    # (the switch, not only $ASPHTRIBO_PRECISION: examples/common gives the keyword,
-    # which wins over the variable)
+    # (examples/common's switch -var precision, which sets the keyword)
     return run_smooth_example(os.path.join(work, prec), ("reading", "paper-numbers", "load",
                               284, "slide", us, "rsteps", 0, "precision", prec), np=np_,
                               timeout=7200)

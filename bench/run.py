@@ -31,7 +31,9 @@ LA, LB, LC, MASS, RHO = 0.7374, 0.7374, 0.7373, 1.061, 2.648
 SHEAR = 4.691e7
 
 
-def env_clean(threads=None, isa=None):
+def env_clean(threads=None):
+    """the environment of a run: OMP_NUM_THREADS = threads (the reference LAMMPS is built
+    with OpenMP, so that it sets LAMMPS' thread count, which pair asph takes)"""
     keep = ("OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM",
             "OMPI_MCA_rmaps_base_oversubscribe")
     env = {k: v for k, v in os.environ.items()
@@ -39,16 +41,22 @@ def env_clean(threads=None, isa=None):
     env.pop("OMP_NUM_THREADS", None)
     if threads:
         env["OMP_NUM_THREADS"] = str(threads)
-    env.pop("ASPHTRIBO_ISA", None)
-    if isa:
-        env["ASPHTRIBO_ISA"] = isa    # the vector loop of pair asph (pair_asph_cluster.cpp)
     return env
 
 
+def with_isa(script, isa):
+    """pair asph's vector loop (keyword isa) in an input; None: the default, auto"""
+    if not isa:
+        return script
+    return re.sub(r"^(pair_style\s+(hybrid\S*\s+)?asph) ", r"\1 isa %s " % isa, script,
+                  flags=re.M)
+
+
 def run_lmp(lmp, script, workdir, name, np_=1, threads=None, timeout=3600, isa=None):
-    """Run an input; returns (log text, max RSS of the process in MiB, wall s); the CPU
-    time (user + sys, the process and its children, so all ranks and threads) of the
-    last call is in run_lmp.cpu."""
+    """Run an input (with pair asph's keyword isa if given); returns (log text, max RSS
+    of the process in MiB, wall s); the CPU time (user + sys, the process and its
+    children, so all ranks and threads) of the last call is in run_lmp.cpu."""
+    script = with_isa(script, isa)
     path = os.path.join(workdir, "in." + name)
     log = os.path.join(workdir, "log." + name)
     with open(path, "w") as f:
@@ -57,7 +65,7 @@ def run_lmp(lmp, script, workdir, name, np_=1, threads=None, timeout=3600, isa=N
     if np_ > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_)] + cmd
     t0 = time.time()
-    p = subprocess.Popen(cmd, cwd=workdir, env=env_clean(threads, isa), stdout=subprocess.PIPE,
+    p = subprocess.Popen(cmd, cwd=workdir, env=env_clean(threads), stdout=subprocess.PIPE,
                          stderr=subprocess.STDOUT)
     out = p.stdout.read().decode(errors="replace")
     _, status, ru = os.wait4(p.pid, 0)
@@ -209,10 +217,10 @@ def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=(), isas=(), native
                 if prec:
                     inp = inp.replace("pair_style asph ", "pair_style asph precision %s " % prec)
                 text, rss, _ = run_lmp(exe, inp, work, name, isa=isa_ or None)
-                m = re.search(r"(\S+)% of the lanes evaluated hold a pair within the cutoff; "
-                              r"vector loop: (\w+)", text)
-                if m:
-                    lanes[(label, cut)] = (float(m.group(1)), m.group(2))
+                m = re.search(r"(\S+)% of the lanes evaluated hold a pair within the cutoff", text)
+                loop = re.search(r"vector loop: (\w+)", text)
+                if m and loop:
+                    lanes[(label, cut)] = (float(m.group(1)), loop.group(1))
                 t = timing(text, "Pair") / PAIR_STEPS
                 if style == "asph":    # cross-check of the pair count with the pair's own
                     m = re.search(r"mean neighbours per atom: (\S+) within", text)
@@ -248,7 +256,7 @@ def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=(), isas=(), native
     if native_lmp:
         print("\n(sph(native): sph/idealgas in the reference LAMMPS built with -O3 "
               "-march=native, bench/build-reference-lammps.sh BUILD native)")
-    print("\n(asph{ISA}: the same plugin with ASPHTRIBO_ISA=ISA, the loop compiled for that "
+    print("\n(asph{ISA}: the same plugin with pair_style asph ... isa ISA, the loop compiled for that "
           "instruction set; lanes used: the share of the vector lanes evaluated that hold a "
           "pair within the cutoff, from the pair's log)")
     return rows

@@ -48,6 +48,10 @@ ISAS = [i for i, ok in [("avx512", "avx512f" in _FLAGS),
 # test_kinematics): test_every_loop.py runs them again with each narrower loop by
 # setting this for its child pytest (a variable of the tests; pair asph reads none)
 TEST_ISA = os.environ.get("ASPHTRIBO_TEST_ISA", "auto")
+# the precision keyword's value in the tests that compare runs without a precision
+# parameter of their own (test_parallel, test_threads); bench/precision.py sets it to
+# run them in mixed
+TEST_PRECISION = os.environ.get("ASPHTRIBO_TEST_PRECISION", "double")
 
 
 def _local_rows_extract_atom():

@@ -14,7 +14,7 @@ import os
 import numpy as np
 import pytest
 
-from asph_testutil import run_python
+from asph_testutil import TEST_PRECISION, run_python
 
 RTOL = 1e-10
 FIELDS = [("x", 1, 3), ("v", 1, 3), ("rho", 1, 1), ("esph", 1, 1), ("smd_data_9", 1, 9),
@@ -90,7 +90,8 @@ FIELDS = %(fields)r
 '''
 
 
-def script_head(newton="on", pair="pair_style asph shear 100\npair_coeff 1 1 5.0"):
+def script_head(newton="on",
+                pair=f"pair_style asph shear 100 precision {TEST_PRECISION}\npair_coeff 1 1 5.0"):
     return f"""units micro
 atom_style asph
 atom_modify map array
@@ -211,5 +212,6 @@ save("{name}1.json")"""
                     "pair_coeff 1 1 asph 5.0\npair_coeff 2 2 asph 5.0\npair_coeff 1 2 zero",
                     "apart")
     assert max(apart) < 1e-10, f"momentum exchanged between the bodies: {apart}"
-    coupled = momenta("pair_style asph shear 100\npair_coeff * * 5.0", "coupled")
+    coupled = momenta(f"pair_style asph shear 100 precision {TEST_PRECISION}\n"
+                      "pair_coeff * * 5.0", "coupled")
     assert min(coupled) > 1e-3, f"coupled bodies exchange no momentum: {coupled}"

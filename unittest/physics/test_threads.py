@@ -16,7 +16,7 @@ import re
 import numpy as np
 import pytest
 
-from asph_testutil import ISAS, free_block, run_lmp, run_python
+from asph_testutil import ISAS, TEST_PRECISION, free_block, run_lmp, run_python
 from test_parallel import DRIVER, FIELDS, assert_same, load, script_head, write_block
 
 VIRIAL_BODY = r'''
@@ -56,8 +56,8 @@ def workdir(tmp_path_factory):
 
 
 def head(newton, threads, isa="auto"):
-    return script_head(newton, pair=f"pair_style asph shear 100 threads {threads} isa {isa}\n"
-                                    "pair_coeff 1 1 5.0")
+    return script_head(newton, pair=f"pair_style asph shear 100 threads {threads} isa {isa} "
+                                    f"precision {TEST_PRECISION}\npair_coeff 1 1 5.0")
 
 
 def drive(d, body, np_=1):
