@@ -218,7 +218,7 @@ def bench_pair(lmp, plugin, work, quick, reps, extra_plugins=(), isas=(), native
                     inp = inp.replace("pair_style asph ", "pair_style asph precision %s " % prec)
                 text, rss, _ = run_lmp(exe, inp, work, name, isa=isa_ or None)
                 m = re.search(r"(\S+)% of the lanes evaluated hold a pair within the cutoff", text)
-                loop = re.search(r"vector loop: (\w+)", text)
+                loop = re.search(r"(?:pair_style asph: |cutoff; )vector loop: (\w+)", text)
                 if m and loop:
                     lanes[(label, cut)] = (float(m.group(1)), loop.group(1))
                 t = timing(text, "Pair") / PAIR_STEPS

@@ -137,7 +137,7 @@ def test_preset_reference_log_holds_on_every_loop(preset, isa, tmp_path):
     exactly. The log must name the loop (one the CPU lacks is an error)."""
     log = slide(str(tmp_path), isa, "reading", "paper-numbers", "load", 284, "slide", 0.02,
                 "rsteps", 0, "isa", isa)
-    assert set(re.findall(r"vector loop: (\w+)", open(log).read())) == {isa}
+    assert set(re.findall(r"pair_style asph: vector loop: (\w+)", open(log).read())) == {isa}
     assert_thermo_close(tables(log), tables(preset))
 
 
@@ -210,7 +210,7 @@ def test_precision_switch_reaches_the_pair_style(starts, tmp_path):
     the slider's strain) to 1e-5 of itself, without being the same number."""
     mixed = slide(str(tmp_path), "mixed", "reading", "literal", "precision", "mixed",
                   "slide", 0.001, "rsteps", 0, "every", 1, np_=1)
-    line = re.compile(r"vector loop: \w+, precision (\w+)")
+    line = re.compile(r"pair_style asph: vector loop: \w+, precision (\w+)")
     assert set(line.findall(open(mixed).read())) == {"mixed"}
     assert set(line.findall(open(starts["body"]).read())) == {"double"}
     m, d = tables(mixed)[-1], tables(starts["body"])[-1]

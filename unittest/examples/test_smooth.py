@@ -188,5 +188,5 @@ def test_thermo_values_match_reference_to_roundoff(run):
 def test_reference_holds_on_every_loop(run, isa, tmp_path):
     log = run_smooth_example(str(tmp_path), ("slide", 0.05, "rsteps", 0, "isa", isa), np=NP,
                              log="log.smooth")
-    assert set(re.findall(r"vector loop: (\w+)", open(log).read())) == {isa}
+    assert set(re.findall(r"pair_style asph: vector loop: (\w+)", open(log).read())) == {isa}
     assert_thermo_close(tables(log), tables(run))
