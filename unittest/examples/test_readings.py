@@ -129,15 +129,15 @@ def test_preset_against_the_spring_lag_and_overlap_arithmetic(preset):
 @pytest.mark.parametrize("isa", ISAS[1:])
 def test_preset_reference_log_holds_on_every_loop(preset, isa, tmp_path):
     """The preset's start-up and first 0.015 us of sliding with each narrower vector
-    loop the CPU has (ASPHTRIBO_ISA; the default, widest one made the reference log):
+    loop the CPU has (-var isa; the default, widest one made the reference log):
     every thermo value of the default loop's run on this LAMMPS, row by row, to 1e-7
     relative (or 1e-7 of its column's scale near zero). Measured over the whole 0.1 us
     against the reference log: AVX2 and baseline reproduce the printed 10 digits of
     every column except Q_visc (1e-12 of the run's energies), and its statistics
     exactly. The log must name the loop (one the CPU lacks is an error)."""
     log = slide(str(tmp_path), isa, "reading", "paper-numbers", "load", 284, "slide", 0.02,
-                "rsteps", 0, env={"ASPHTRIBO_ISA": isa})
-    assert set(re.findall(r"vector loop: (\w+)", open(log).read())) == {isa}
+                "rsteps", 0, "isa", isa)
+    assert set(re.findall(r"pair_style asph: vector loop: (\w+)", open(log).read())) == {isa}
     assert_thermo_close(tables(log), tables(preset))
 
 
@@ -210,7 +210,7 @@ def test_precision_switch_reaches_the_pair_style(starts, tmp_path):
     the slider's strain) to 1e-5 of itself, without being the same number."""
     mixed = slide(str(tmp_path), "mixed", "reading", "literal", "precision", "mixed",
                   "slide", 0.001, "rsteps", 0, "every", 1, np_=1)
-    line = re.compile(r"vector loop: \w+, precision (\w+)")
+    line = re.compile(r"pair_style asph: vector loop: \w+, precision (\w+)")
     assert set(line.findall(open(mixed).read())) == {"mixed"}
     assert set(line.findall(open(starts["body"]).read())) == {"double"}
     m, d = tables(mixed)[-1], tables(starts["body"])[-1]
