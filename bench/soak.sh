@@ -4,8 +4,8 @@
 #   bench/soak.sh [FACTOR] [NP] [OUTDIR]
 #
 #   FACTOR  sliding length of examples/smooth in units of its default (0.4 us =
-#           20 um at 50 m/s); default 100 (about 3 h on 2 cores, 6 h on 1). The
-#           isolated block runs FACTOR x 10000 steps (100: about 12 min).
+#           20 um at 50 m/s); default 100 (measured: 43 min on 1 core). The
+#           isolated block runs FACTOR x 10000 steps (100: 25 min).
 #   NP      MPI ranks (default 1; >1 runs under mpirun)
 #   OUTDIR  work directory (default /tmp/asph-soak-$USER); logs, RSS samples and
 #           restart files stay there. Run again with the same OUTDIR after an
