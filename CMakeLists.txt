@@ -23,16 +23,16 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 include(cmake/LAMMPSSource.cmake)    # sets LAMMPS_SRC, LAMMPS_TOP, LAMMPS_VERSION_STRING
 
 # ---------------------------------------------------------------- the package
+# src/ASPH-TRIBO: the package as LAMMPS takes it (styles and their math headers);
+# src/loaders: what loads it into a LAMMPS that was built without it (the registration,
+# the clear hook, the plugin-command shim, the plugin's entry points, lmp_asph's main)
 file(GLOB ASPHTRIBO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO/*.cpp)
-list(FILTER ASPHTRIBO_SOURCES EXCLUDE REGEX "(asphtribo_plugin|lmp_asph_main)\\.cpp$")
 
 add_library(asphtribo_objs OBJECT ${ASPHTRIBO_SOURCES})
 set_target_properties(asphtribo_objs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(asphtribo_objs PUBLIC ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO ${LAMMPS_SRC}
                            ${MPI_CXX_INCLUDE_DIRS})
-# ASPHTRIBO_VERSION: the one version number, which the plugin prints when it loads
 target_compile_definitions(asphtribo_objs PUBLIC ${LAMMPS_SIZES} ASPHTRIBO_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX
-  ASPHTRIBO_VERSION="${PROJECT_VERSION}"
   ASPHTRIBO_INSTALL_POTENTIALS="${CMAKE_INSTALL_FULL_DATADIR}/asphtribo/potentials"
   ASPHTRIBO_SOURCE_POTENTIALS="${PROJECT_SOURCE_DIR}/potentials")
 target_link_libraries(asphtribo_objs PUBLIC Eigen3::Eigen)
@@ -46,6 +46,16 @@ find_package(OpenMP)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(asphtribo_objs PUBLIC OpenMP::OpenMP_CXX)
 endif()
+
+add_library(asphtribo_loaders OBJECT ${PROJECT_SOURCE_DIR}/src/loaders/asph_register.cpp
+            ${PROJECT_SOURCE_DIR}/src/loaders/asph_clear_hook.cpp
+            ${PROJECT_SOURCE_DIR}/src/loaders/command_plugin_shim.cpp)
+set_target_properties(asphtribo_loaders PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(asphtribo_loaders PUBLIC ${PROJECT_SOURCE_DIR}/src/loaders)
+# ASPHTRIBO_VERSION: the one version number, which the loaders print when they load
+target_compile_definitions(asphtribo_loaders PUBLIC ASPHTRIBO_VERSION="${PROJECT_VERSION}")
+target_link_libraries(asphtribo_loaders PUBLIC asphtribo_objs)
+target_compile_options(asphtribo_loaders PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # opt-in, not portable: tune for the build machine's CPU
 option(ASPHTRIBO_NATIVE "Compile the package with -march=native (binaries for this CPU only)" OFF)
 if(ASPHTRIBO_NATIVE)
@@ -66,8 +76,8 @@ if(ASPHTRIBO_NATIVE)
 endif()
 
 # plugin: links no liblammps (nor MPI); takes both from the host process
-add_library(asphtriboplugin MODULE src/ASPH-TRIBO/asphtribo_plugin.cpp)
-target_link_libraries(asphtriboplugin PRIVATE asphtribo_objs ${CMAKE_DL_LIBS})
+add_library(asphtriboplugin MODULE src/loaders/asphtribo_plugin.cpp)
+target_link_libraries(asphtriboplugin PRIVATE asphtribo_loaders asphtribo_objs ${CMAKE_DL_LIBS})
 set_target_properties(asphtriboplugin PROPERTIES PREFIX "" POSITION_INDEPENDENT_CODE ON)
 
 # drop-in executable for LAMMPS libraries without PLUGIN
@@ -82,8 +92,8 @@ else()
   find_library(_liblammps NAMES lammps REQUIRED)
 endif()
 message(STATUS "lmp_asph links ${_liblammps}")
-add_executable(lmp_asph src/ASPH-TRIBO/lmp_asph_main.cpp)
-target_link_libraries(lmp_asph PRIVATE asphtribo_objs ${_liblammps} MPI::MPI_CXX ${CMAKE_DL_LIBS})
+add_executable(lmp_asph src/loaders/lmp_asph_main.cpp)
+target_link_libraries(lmp_asph PRIVATE asphtribo_loaders asphtribo_objs ${_liblammps} MPI::MPI_CXX ${CMAKE_DL_LIBS})
 # an installed lmp_asph finds a liblammps outside the system's paths where it was linked
 # (explicitly for LAMMPS_LIBRARY: CMake's link-path RPATH leaves out directories inside
 # the source or build tree, where tools/install-and-test.sh builds the 2025 LAMMPS)

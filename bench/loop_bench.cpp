@@ -1,4 +1,4 @@
-// The pair loop of pair_style asph alone (pair_asph_kernel.h over the cluster list of
+// The pair loop of pair_style asph alone (pair_asph_loop.h over the cluster list of
 // pair_asph_cluster.cpp), without LAMMPS: section 1's slab of doc/performance.md (the CG
 // alpha-SiO2 lattice, 40 x 40 x 10 particles, G = (0.2, 0.2, 0.05)/um), not periodic,
 // one thread. It times the loop call alone, min over the reps, and counts the passes

@@ -4,9 +4,9 @@
    version (version.h) as YYYYMMDD, set by the build (cmake/LAMMPSSource.cmake).
    Built and tested: 29 Sep 2021 (Debian 12) and 4 Feb 2025 (Debian 13).
    The API changes that matter here came in 2022 feature releases (comm and
-   neighbour requests 24 Mar 2022, the AtomVec field lists and plugin auto-loading
-   in the same year); the cut-over is the stable release 23 Jun 2022. Releases
-   between the two tested ones are not tested.
+   neighbour requests 24 Mar 2022, the AtomVec field lists in the same year); the
+   cut-over is the stable release 23 Jun 2022. Releases between the two tested ones
+   are not tested. The loaders' own version switches are in src/loaders.
 ------------------------------------------------------------------------- */
 
 #ifndef ASPHTRIBO_ASPH_COMPAT_H
@@ -34,8 +34,6 @@
 // AtomVec field lists are std::vector<std::string>, property_atom takes a std::string,
 // comm->reverse_comm() is overloaded, neighbor->add_request() replaces request()
 #define ASPHTRIBO_LAMMPS_2022 (ASPHTRIBO_LAMMPS_VERSION >= 20220623)
-// LAMMPS_PLUGIN_PATH: PLUGIN auto-loads *plugin.so at start and after `clear`
-#define ASPHTRIBO_LAMMPS_PLUGIN_AUTOLOAD (ASPHTRIBO_LAMMPS_VERSION >= 20220623)
 
 namespace asphtribo {
 namespace compat {

@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    ASPH-TRIBO: the physics of one pair of pair_style asph, in scalars (no
-   LAMMPS, no Eigen), for the vectorised pair loop (pair_asph_kernel.h).
+   LAMMPS, no Eigen), for the vectorised pair loop (pair_asph_loop.h).
 
    pair_eval() takes the separation r = x_i - x_j and the per-atom values of
    both atoms (a Side each) and returns the pair's terms (Terms): the kernel on

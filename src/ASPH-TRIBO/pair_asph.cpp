@@ -240,7 +240,7 @@ void PairASPH::fill_tables()
   }
 }
 
-// the cluster blocks of the pair loop (pair_asph_kernel.h), in float too for precision
+// the cluster blocks of the pair loop (pair_asph_loop.h), in float too for precision
 // mixed; norm is the kernel's normalisation, W = norm det G exp(...)
 void PairASPH::pack_atoms(double norm)
 {
@@ -420,7 +420,7 @@ void PairASPH::check_atoms(double *semi_axis)
 void PairASPH::report(const double *semi_axis)
 {
   // lanes evaluated: each i atom of an owned cluster against W lanes of each listed
-  // j cluster (pair_asph_kernel.h); a pair within the cutoff is counted twice in
+  // j cluster (pair_asph_loop.h); a pair within the cutoff is counted twice in
   // npairs_cut (i-j and j-i), once per evaluation
   double lanes = 0.0;
   for (int A = 0; A < clist->nclocal; ++A)

@@ -1,5 +1,5 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   ASPH-TRIBO: the cluster-pair list of pair_style asph (pair_asph_kernel.h).
+   ASPH-TRIBO: the cluster-pair list of pair_style asph (pair_asph_loop.h).
 
    Built whenever LAMMPS re-neighbours (atoms are re-ordered and the ghosts
    rebuilt then), from the atoms' positions alone; pair_style asph requests no
@@ -19,7 +19,7 @@
 #ifndef ASPHTRIBO_PAIR_ASPH_CLUSTER_H
 #define ASPHTRIBO_PAIR_ASPH_CLUSTER_H
 
-#include "pair_asph_kernel.h"
+#include "pair_asph_loop.h"
 
 #include <algorithm>
 #include <string>
@@ -33,7 +33,7 @@ namespace pairkernel {
     // x, type: LAMMPS' arrays (nall atoms, the first nlocal owned); typeflag[t]:
     // type t takes part; interact[ti][tj], cut[ti][tj]: the type pairs of the style;
     // newton: newton_pair (on: each owned-ghost pair on one rank only, by the rule
-    // of pair_asph_kernel.h); nthreads: OpenMP threads for the cluster-pair search (the
+    // of pair_asph_loop.h); nthreads: OpenMP threads for the cluster-pair search (the
     // list is the same for any count)
     void build(const double *const *x, const int *type, int nlocal, int nall,
                const int *typeflag, int *const *interact, const double *const *cut, double skin,
@@ -74,7 +74,7 @@ namespace pairkernel {
     }
   }
 
-  // the vectorised loop (pair_asph_kernel.h) compiled for AVX-512, AVX2 + FMA and the
+  // the vectorised loop (pair_asph_loop.h) compiled for AVX-512, AVX2 + FMA and the
   // baseline (pair_style asph keyword isa). find_cluster_loop: the loop's id for "auto"
   // (the widest that this CPU and build run), "avx512", "avx2" or "baseline";
   // LOOP_UNSUPPORTED for a loop that the CPU lacks or the build has not compiled,

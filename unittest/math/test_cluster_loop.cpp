@@ -1,4 +1,4 @@
-// Unit test of the vectorised pair loop of pair_style asph (pair_asph_kernel.h) over
+// Unit test of the vectorised pair loop of pair_style asph (pair_asph_loop.h) over
 // the cluster list (pair_asph_cluster.cpp), without LAMMPS: the loop's f, drho/dt,
 // du/dt, L and per-pair virial against a direct pair sum with the Eigen reference
 // (asph_pair_reference.h). Runs each loop (isa avx512, avx2, baseline) that this CPU

@@ -1,5 +1,5 @@
 """pair_style asph ... precision mixed: the per-pair arithmetic in float, every sum in
-double (pair_asph_kernel.h). Close to double (float round-off, not more), momentum
+double (pair_asph_loop.h). Close to double (float round-off, not more), momentum
 still conserved pair by pair, restart continuation exact, the keyword checked, the
 choice reported. The physics tests of laws run in both precisions themselves (their
 `prec` parameter); bench/precision.py sets them side by side, with the tests that

@@ -1,4 +1,4 @@
-"""pair_style asph's cluster-pair loop (pair_asph_cluster.h, pair_asph_kernel.h) in a
+"""pair_style asph's cluster-pair loop (pair_asph_cluster.h, pair_asph_loop.h) in a
 small fully periodic box whose cutoff reaches over several periodic images, against
 the numpy transcription of test_pair_reference.py summed over the images: every
 ordered pair (i, image of j) within the cutoff once, self-images included. Run for

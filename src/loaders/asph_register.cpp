@@ -27,6 +27,9 @@
 
 #include <cstring>
 
+// LAMMPS_PLUGIN_PATH: PLUGIN auto-loads *plugin.so at start and after `clear` (2022+)
+#define ASPHTRIBO_LAMMPS_PLUGIN_AUTOLOAD (ASPHTRIBO_LAMMPS_VERSION >= 20220623)
+
 using namespace LAMMPS_NS;
 
 namespace {
