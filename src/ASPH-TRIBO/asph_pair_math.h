@@ -36,6 +36,15 @@ namespace pairmath {
     return m1 > 0.0 && m2 > 0.0 && m3 > 0.0 && std::isfinite(m3);
   }
 
+  // lambda_min(G) > c for a symmetric G: G - c I positive definite (Sylvester), so
+  // eta_cut/lambda_min(G) < reach for c = eta_cut/reach, without an eigen solve (the
+  // kernel-reach check of pair_style asph at every re-neighbouring)
+  inline bool min_eigenvalue_above(const double *g, double c)
+  {
+    const double s[9] = {g[0] - c, g[1], g[2], g[3], g[4] - c, g[5], g[6], g[7], g[8] - c};
+    return is_spd9(s);
+  }
+
   // replace G by its symmetric part, in place (round-off of the update)
   inline void symmetrize9(double *g)
   {

@@ -204,6 +204,10 @@ void AtomVecASPH::write_data(FILE *fp, int n, double **buf)
 void AtomVecASPH::init()
 {
   AtomVec::init();
+  // AtomVec packs x and v (comm) or x, tag, type, mask and v (border) atom by atom,
+  // then each field for all atoms
+  vest_comm_at = vest_at(mcomm_vel, ncomm_vel, 6);
+  vest_border_at = vest_at(mborder_vel, nborder_vel, 9);
   have_carrier = find_carrier(carrier_g, carrier_s);
   if (!have_carrier) return;
   for (int i = 0; i < atom->nlocal; ++i) {
@@ -236,4 +240,48 @@ void AtomVecASPH::pack_property_atom(int index, double *buf, int nvalues, int gr
   const int *mask = atom->mask;
   for (int i = 0, n = 0; i < atom->nlocal; ++i, n += nvalues)
     buf[n] = (mask[i] & groupbit) ? src[index][i] : 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   remap v (fix deform): AtomVec adds the box's velocity h_rate to v of a ghost
+   that is an image across a periodic boundary; vest, the full-step velocity
+   that pair_style asph uses, gets the same shift
+------------------------------------------------------------------------- */
+
+int AtomVecASPH::vest_at(const Method &m, int nfield, int start) const
+{
+  int at = start;
+  for (int k = 0; k < nfield; ++k) {
+    if (m.pdata[k] == (void *) &atom->vest) return at;
+    if (m.cols[k] < 0) break;
+    at += m.cols[k] == 0 ? 1 : m.cols[k];
+  }
+  error->all(FLERR, "atom_style asph: vest not found in the communication fields");
+  return -1;
+}
+
+void AtomVecASPH::shift_vest(int n, const int *list, double *at, const int *pbc) const
+{
+  const double dv[3] = {pbc[0] * h_rate[0] + pbc[5] * h_rate[5] + pbc[4] * h_rate[4],
+                        pbc[1] * h_rate[1] + pbc[3] * h_rate[3], pbc[2] * h_rate[2]};
+  const int *mask = atom->mask;
+  for (int i = 0; i < n; ++i)
+    if (mask[list[i]] & deform_groupbit)
+      for (int k = 0; k < 3; ++k) at[3 * i + k] += dv[k];
+}
+
+int AtomVecASPH::pack_comm_vel(int n, int *list, double *buf, int pbc_flag, int *pbc)
+{
+  const int m = AtomVec::pack_comm_vel(n, list, buf, pbc_flag, pbc);
+  if (pbc_flag && deform_vremap && !vest_relative)
+    shift_vest(n, list, buf + (size_t) vest_comm_at * n, pbc);
+  return m;
+}
+
+int AtomVecASPH::pack_border_vel(int n, int *list, double *buf, int pbc_flag, int *pbc)
+{
+  const int m = AtomVec::pack_border_vel(n, list, buf, pbc_flag, pbc);
+  if (pbc_flag && deform_vremap && !vest_relative)
+    shift_vest(n, list, buf + (size_t) vest_border_at * n, pbc);
+  return m;
 }

@@ -48,6 +48,12 @@ class AtomVecASPH : public AtomVec {
   int property_atom(char *) override;
 #endif
   void pack_property_atom(int, double *, int, int) override;
+  int pack_comm_vel(int, int *, double *, int, int *) override;
+  int pack_border_vel(int, int *, double *, int, int *) override;
+
+  // 1 while fix asph keeps vest - v in vest (remap v, while LAMMPS re-neighbours; see
+  // FixASPH::vest_relative): vest is then not shifted in communication
+  int vest_relative = 0;
 
  private:
   double *rho, *drho, *esph, *desph;
@@ -59,6 +65,12 @@ class AtomVecASPH : public AtomVec {
   bool have_carrier = false;
   static constexpr int NG = 9, NS = 6;    // columns of G and S (asph_layout.h)
   double *carrier_g[NG], *carrier_s[NS];
+
+  // remap v: vest of ghosts across a periodic boundary gets the box's velocity, as v
+  // does in AtomVec; where vest starts in the packed buffers, in units of the atom count
+  int vest_comm_at = -1, vest_border_at = -1;
+  int vest_at(const Method &m, int nfield, int start) const;
+  void shift_vest(int n, const int *list, double *at, const int *pbc) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -23,12 +23,14 @@
 #include "asph_layout.h"
 #include "asph_math.h"
 #include "asph_pair_math.h"
+#include "atom_vec_asph.h"
 #include "pair_asph.h"
 
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_deform.h"
 #include "force.h"
 #include "group.h"
 #include "memory.h"
@@ -58,13 +60,29 @@ double positive(LAMMPS *lmp, const char *key, const char *value)
   if (!(x > 0.0)) lmp->error->all(FLERR, "fix asph: {} = '{}' must be a number > 0", key, value);
   return x;
 }
+// fix deform's box style of each of its six dimensions (x y z yz xz xy). LAMMPS keeps it
+// protected; a member pointer taken through a derived class is the one way to read it.
+// The style numbers are those of fix_deform.cpp (29 Sep 2021) and fix_deform.h (2022+):
+// NONE FINAL DELTA SCALE VEL ERATE TRATE VOLUME WIGGLE VARIABLE, then (2024+) the
+// styles of fix deform/pressure.
+struct DeformStyles : public FixDeform {
+  static int style(FixDeform *f, int dim) { return (f->*(&DeformStyles::set))[dim].style; }
+};
+constexpr int DEFORM_VEL = 4, DEFORM_ERATE = 5, DEFORM_TRATE = 6, DEFORM_WIGGLE = 8,
+              DEFORM_VARIABLE = 9;
+const char *deform_style_name(int s)
+{
+  static const char *names[] = {"none",  "final",  "delta",  "scale",   "vel",     "erate",
+                                "trate", "volume", "wiggle", "variable"};
+  return s >= 0 && s <= DEFORM_VARIABLE ? names[s] : "pressure-controlled";
+}
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 FixASPH::FixASPH(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), cfl(0.3), adaptive(0), dtmax(0.0), dt_cfl(INF), cfl_step(-1), cfl_tag(0),
-    fault_warn(0), dt_error(0), g_evolve(1), nfault(0), nfault_run(0), qout(0.0), qvisc(0.0),
+    fault_warn(0), dt_error(0), g_evolve(1), vest_remap(0), nfault(0), nfault_run(0), qout(0.0), qvisc(0.0),
     rate_out(0.0), rate_visc(0.0), rate0(nullptr), vgrad(nullptr), gdot(nullptr)
 {
   if (!utils::strmatch(atom->atom_style, "^asph$"))
@@ -133,7 +151,7 @@ FixASPH::~FixASPH()
 
 int FixASPH::setmask()
 {
-  int mask = INITIAL_INTEGRATE | FINAL_INTEGRATE;
+  int mask = INITIAL_INTEGRATE | FINAL_INTEGRATE | PRE_EXCHANGE | PRE_NEIGHBOR;
   if (adaptive) mask |= END_OF_STEP;
   return mask;
 }
@@ -142,7 +160,7 @@ int FixASPH::setmask()
    find the pair_style asph instance(s); vest = v for the first force call
 ------------------------------------------------------------------------- */
 
-void FixASPH::init()
+void FixASPH::find_pairs()
 {
   pairs.clear();
   // pair_match returns the k-th asph sub-style of hybrid, or the only one again
@@ -163,7 +181,11 @@ void FixASPH::init()
                      t);
         owner[t] = p;
       }
+}
 
+void FixASPH::init()
+{
+  find_pairs();
   if (group->count(igroup) == 0)
     error->all(FLERR, "fix asph {}: group {} has no atoms", id, group->names[igroup]);
 
@@ -194,12 +216,125 @@ void FixASPH::init()
       fixed_dim[d][s] = !domain->triclinic && !domain->periodicity[d] && domain->boundary[d][s] == 1;
   nfault_run = nfault;
 
+  // remap v: ghost velocities across a periodic boundary carry the box's shear
+  // velocity (AtomVec), and so does the v of an atom that crosses one (Domain::pbc);
+  // vest must follow both. One fix asph does it, for all atoms
+  vest_remap = 0;
+  if (domain->deform_vremap) {
+    vest_remap = 1;
+    for (int m = 0; m < modify->nfix && modify->fix[m] != this; m++)
+      if (dynamic_cast<FixASPH *>(modify->fix[m])) vest_remap = 0;
+  }
+
   // the first rates of a run are those of the state itself: vest = v for all
   // atoms (the borders of Verlet::setup then carry it to the ghosts); atoms
   // outside every fix asph group keep this vest during the run
   double **v = atom->v, **vest = atom->vest;
   for (int i = 0; i < atom->nlocal; i++)
     for (int k = 0; k < 3; k++) vest[i][k] = v[i][k];
+}
+
+/* ----------------------------------------------------------------------
+   cfl: the time step of the run's start, set before the fixes' init() (LAMMPS
+   calls it from pair_style asph's init_style(), in force->init(), which comes
+   before modify->init()): fix deform, fix move and every fix that reads
+   update->dt in init() see the step the run takes
+------------------------------------------------------------------------- */
+
+void FixASPH::start_timestep()
+{
+  if (!adaptive || update->whichflag != 1) return;    // a run, not minimize or write_data
+  find_pairs();
+  double dt = cfl_estimate(false);
+  if (dtmax > 0.0) dt = std::fmin(dt, dtmax);
+  // a state the run start refuses (rho <= 0, G unset) gives no step: the checks say why
+  if (!(dt > 0.0) || !std::isfinite(dt) || dt == update->dt) return;
+  update->update_time();    // atime up to now with the old step
+  update->dt = dt;
+  update->dt_default = 0;
+  if (force->pair) force->pair->reset_dt();
+}
+
+/* ----------------------------------------------------------------------
+   the adaptive step is about to change from dt_old to dt_new inside a run:
+   stop if a fix cannot follow a changing step (LAMMPS' fix move refuses it;
+   fix deform's box path and remap v rate are laid out with one step)
+------------------------------------------------------------------------- */
+
+void FixASPH::check_variable_step(double dt_old, double dt_new)
+{
+  const std::string head = fmt::format(
+      "fix asph {}: the CFL time step changes from {:.6g} to {:.6g} at step {}, and fix ", id,
+      dt_old, dt_new, update->ntimestep);
+  const char *keep =
+      "; for a constant step give fix asph a dtmax below the CFL step (cfl C dtmax D), or use "
+      "timestep D and fix asph without cfl";
+  for (int m = 0; m < modify->nfix; m++) {
+    Fix *f = modify->fix[m];
+    if (utils::strmatch(f->style, "^move")) {
+      error->all(FLERR,
+                 "{}{} ({}) cannot follow a changing time step (LAMMPS' fix move moves its "
+                 "atoms by the number of steps times the time step){}",
+                 head, f->id, f->style, keep);
+    }
+    auto d = dynamic_cast<FixDeform *>(f);
+    if (!d) continue;
+    for (int k = 0; k < 6; k++) {
+      if (!d->dimflag[k]) continue;
+      const int s = DeformStyles::style(d, k);
+      if (s == DEFORM_VEL || s == DEFORM_ERATE || s == DEFORM_TRATE || s == DEFORM_WIGGLE ||
+          s > DEFORM_VARIABLE) {
+        static const char *dims[] = {"x", "y", "z", "yz", "xz", "xy"};
+        error->all(FLERR,
+                   "{}{} ({} {} {}) cannot follow a changing time step (fix deform takes a "
+                   "rate over the steps of the run with one time step){}",
+                   head, f->id, f->style, dims[k], deform_style_name(s), keep);
+      }
+    }
+    if (domain->deform_vremap)
+      error->all(FLERR,
+                 "{}{} ({} remap v) cannot follow a changing time step (the box velocity that "
+                 "remap v adds across periodic boundaries is fix deform's box change over the "
+                 "run divided by its steps times one time step){}",
+                 head, f->id, f->style, keep);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   remap v: while LAMMPS re-neighbours (pre_exchange to pre_neighbor: pbc, which
+   shifts v of atoms that cross a periodic boundary, exchange and borders),
+   vest holds vest - v; after the borders vest = v + (vest - v) for owned and
+   ghost atoms, with the v that LAMMPS shifted. Outside that window AtomVecASPH
+   shifts vest of ghosts as v in forward communication.
+------------------------------------------------------------------------- */
+
+void FixASPH::vest_relative(int n, double sign)
+{
+  double **v = atom->v, **vest = atom->vest;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) vest[i][k] += sign * v[i][k];
+  auto avec = dynamic_cast<AtomVecASPH *>(atom->avec);
+  if (avec) avec->vest_relative = sign < 0.0;
+}
+
+void FixASPH::setup_pre_exchange()
+{
+  if (vest_remap) vest_relative(atom->nlocal, -1.0);
+}
+
+void FixASPH::pre_exchange()
+{
+  if (vest_remap) vest_relative(atom->nlocal, -1.0);
+}
+
+void FixASPH::setup_pre_neighbor()
+{
+  if (vest_remap) vest_relative(atom->nlocal + atom->nghost, 1.0);
+}
+
+void FixASPH::pre_neighbor()
+{
+  if (vest_remap) vest_relative(atom->nlocal + atom->nghost, 1.0);
 }
 
 void FixASPH::setup(int /*vflag*/)
@@ -525,6 +660,7 @@ void FixASPH::end_of_step()
   if (dtmax > 0.0) dt = std::fmin(dt, dtmax);
   if (!std::isfinite(dt) || dt == update->dt) return;
 
+  check_variable_step(update->dt, dt);
   update->update_time();    // atime, atimestep up to now with the old dt
   update->dt = dt;
   update->dt_default = 0;

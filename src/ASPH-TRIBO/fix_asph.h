@@ -38,6 +38,15 @@ class FixASPH : public Fix {
   void restart(char *) override;
   void *extract(const char *, int &) override;
   void post_run() override;
+  void setup_pre_exchange() override;
+  void pre_exchange() override;
+  void setup_pre_neighbor() override;
+  void pre_neighbor() override;
+
+  // cfl: set update->dt to the CFL step of the state a run starts from, before any
+  // fix reads it in its init() (pair_style asph calls this from its init_style(),
+  // which LAMMPS runs before the fixes' init())
+  void start_timestep();
 
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
@@ -56,6 +65,7 @@ class FixASPH : public Fix {
   int dt_error;       // dtcheck error: a time step above dt_cfl is an error
   int g_evolve;       // G evolve (1, the default): integrate dG/dt; G fixed (0): keep G
   int fixed_dim[3][2];    // 1 where a box side is a fixed ('f') boundary
+  int vest_remap;         // 1: this fix shifts vest with v across periodic boundaries (remap v)
   bigint nfault;          // faults detected on this rank (faults warn)
   bigint nfault_run;      // ... at the start of the run
 
@@ -68,6 +78,9 @@ class FixASPH : public Fix {
   double **gdot;                    // dG/dt at the last force evaluation (9, row-major)
 
   double cfl_estimate(bool log);
+  void find_pairs();
+  void check_variable_step(double dt_old, double dt_new);
+  void vest_relative(int n, double sign);
   void check_state(int i, const char *when, bool force);
   void check_lost(int i);
   void fault(const std::string &msg);

@@ -17,8 +17,10 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_asph.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "neighbor.h"
 #include "pair_hybrid.h"
 #include "potential_file_reader.h"
@@ -71,6 +73,9 @@ PairASPH::PairASPH(LAMMPS *lmp) : Pair(lmp)
   threads_keyword = 0;
   nthreads = 1;
   warned_threads = 0;
+  reach_error = 0;
+  reach_warned = 0;
+  reach_start = nullptr;
 }
 
 PairASPH::~PairASPH()
@@ -86,6 +91,7 @@ PairASPH::~PairASPH()
   memory->destroy(sr);
   memory->destroy(detG);
   memory->destroy(csound);
+  memory->destroy(reach_start);
   memory->sfree(cdata);
   memory->sfree(cdataf);
   memory->sfree(tbuf);
@@ -182,7 +188,10 @@ void PairASPH::compute(int eflag, int vflag)
     semi_axis.assign(atom->ntypes + 1, 0.0);
     check_atoms(semi_axis.data());
   }
-  if (clusters_outdated()) build_clusters();
+  if (clusters_outdated()) {
+    if (!diagnose) check_reach();    // (the first compute of a run: check_atoms, report)
+    build_clusters();
+  }
 
   const am::KernelParams kp = am::kernel_params(par.alpha_W, par.eta_cut);
   fill_tables();
@@ -429,9 +438,12 @@ void PairASPH::report(const double *semi_axis)
   for (int i = 0; i < atom->nlocal; ++i)
     if (typeflag[atom->type[i]]) counts[2] += 1.0;
   MPI_Allreduce(counts, all, 5, MPI_DOUBLE, MPI_SUM, world);
+  const int ntypes = atom->ntypes;
+  memory->destroy(reach_start);
+  memory->create(reach_start, ntypes + 1, "pair:asph:reach_start");
+  for (int t = 0; t <= ntypes; ++t) reach_start[t] = semi_axis[t];
   if (comm->me != 0) return;
 
-  const int ntypes = atom->ntypes;
   double smax = 0.0;
   for (int t = 1; t <= ntypes; ++t) smax = std::fmax(smax, semi_axis[t]);
   const double n = all[2] > 0.0 ? all[2] : 1.0;
@@ -457,6 +469,92 @@ void PairASPH::report(const double *semi_axis)
 }
 
 /* ----------------------------------------------------------------------
+   at every re-neighbouring in a run: the largest kernel reach eta_cut /
+   lambda_min(G) of each type against the cutoff of each of its type pairs. The
+   first time in a run that a reach is past a cutoff and past the largest reach
+   of the run's start (which report() has warned of), a warning (or with
+   reach error an error) names the step, the atom, the reach and the cutoff.
+------------------------------------------------------------------------- */
+
+void PairASPH::check_reach()
+{
+  if (reach_warned || !reach_start) return;
+  const int ntypes = atom->ntypes;
+  // lim[t]: the reach an atom of type t may have, the shortest over its type pairs of
+  // max(cutoff, largest reach of the run's start); a fast test per atom (no eigen
+  // solve), the reaches themselves only when an atom is past its limit
+  std::vector<double> lim(ntypes + 1, INFINITY);
+  for (int i = 1; i <= ntypes; ++i)
+    for (int j = 1; j <= ntypes; ++j) {
+      if (!typeflag[i] || !typeflag[j] || !setflag[std::min(i, j)][std::max(i, j)]) continue;
+      const double start = std::fmax(reach_start[i], reach_start[j]);
+      lim[i] = std::fmin(lim[i], std::fmax(cut[std::min(i, j)][std::max(i, j)], start));
+    }
+  const int *type = atom->type;
+  double **gmat = atom->smd_data_9;
+  int past = 0, any = 0;
+  for (int i = 0; i < atom->nlocal && !past; ++i) {
+    const int t = type[i];
+    if (typeflag[t] && std::isfinite(lim[t]) &&
+        !pm::min_eigenvalue_above(gmat[i], par.eta_cut / lim[t]))
+      past = 1;
+  }
+  MPI_Allreduce(&past, &any, 1, MPI_INT, MPI_MAX, world);
+  if (!any) return;
+
+  std::vector<double> local(ntypes + 1, 0.0), all(ntypes + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const int t = type[i];
+    if (!typeflag[t]) continue;
+    local[t] = std::fmax(local[t], am::cutoff_semi_axis(am::load_mat9(gmat[i]), par.eta_cut));
+  }
+  MPI_Allreduce(local.data(), all.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+
+  int ti = 0, tj = 0;
+  double reach = 0.0;
+  for (int i = 1; i <= ntypes && !ti; ++i)
+    for (int j = i; j <= ntypes; ++j) {
+      if (!setflag[i][j] || !typeflag[i] || !typeflag[j]) continue;
+      const double need = std::fmax(all[i], all[j]);
+      const double start = std::fmax(reach_start[i], reach_start[j]);
+      if (need > cut[i][j] && need > start) {
+        ti = i;
+        tj = j;
+        reach = need;
+        break;
+      }
+    }
+  if (!ti) return;
+  reach_warned = 1;
+
+  // the atom: the rank with the largest reach of that type tells its ID
+  const int t = all[ti] >= all[tj] ? ti : tj;
+  struct {
+    double value;
+    int rank;
+  } mine = {local[t], comm->me}, best;
+  MPI_Allreduce(&mine, &best, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  double id = 0.0;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (type[i] == t &&
+        am::cutoff_semi_axis(am::load_mat9(gmat[i]), par.eta_cut) == local[t]) {
+      id = (double) atom->tag[i];
+      break;
+    }
+  MPI_Bcast(&id, 1, MPI_DOUBLE, best.rank, world);
+
+  const std::string msg = fmt::format(
+      "pair_style asph: at step {} the kernel of atom {} (type {}) reaches "
+      "eta_cut/lambda_min(G) = {:.6g}, past the pair_coeff {} {} cutoff {} (largest reach at "
+      "the start of the run: {:.6g}): the kernel ellipsoid is truncated from here on; raise "
+      "the cutoff",
+      update->ntimestep, (tagint) id, t, reach, ti, tj, cut[ti][tj],
+      std::fmax(reach_start[ti], reach_start[tj]));
+  if (reach_error) error->all(FLERR, "{} (reach error)", msg);
+  if (comm->me == 0) error->warning(FLERR, "{} (once per run; reach error stops)", msg);
+}
+
+/* ----------------------------------------------------------------------
    pair_style asph keyword value ... ; the material file first, so that
    keywords on the line override its entries
 ------------------------------------------------------------------------- */
@@ -467,6 +565,7 @@ void PairASPH::settings(int narg, char **arg)
   isa = "auto";
   loop = pk::find_cluster_loop(isa);
   threads_keyword = 0;
+  reach_error = 0;
   // settings that environment variables made in earlier versions: keywords now
   if (comm->me == 0) {
     const char *const moved[][2] = {{"ASPHTRIBO_PRECISION", "precision"}, {"ASPHTRIBO_ISA", "isa"}};
@@ -480,10 +579,10 @@ void PairASPH::settings(int narg, char **arg)
   for (int i = 0; i < narg; i += 2) {
     const std::string key = arg[i];
     if (key != "file" && key != "visc" && key != "precision" && key != "isa" &&
-        key != "threads" && pp::param_index(key) < 0)
+        key != "threads" && key != "reach" && pp::param_index(key) < 0)
       error->all(FLERR,
                  "pair_style asph: unknown keyword '{}' (known: alpha_W h_cr alpha_Pi beta_Pi "
-                 "eps shear eta_cut visc precision isa threads file)",
+                 "eps shear eta_cut visc precision isa threads reach file)",
                  key);
     if (i + 1 >= narg) error->all(FLERR, "pair_style asph: keyword {} needs a value", key);
     if (key == "file") {
@@ -553,6 +652,10 @@ void PairASPH::set_option(const std::string &key, const char *value)
                  "ASPH-TRIBO does not have", n);
 #endif
     threads_keyword = n;
+  } else if (key == "reach") {
+    if (word != "warn" && word != "error")
+      error->all(FLERR, "pair_style asph: reach = '{}' must be warn or error", word);
+    reach_error = (word == "error");
   }
 }
 
@@ -686,6 +789,14 @@ void PairASPH::init_style()
                "list takes every atom of its types)");
   clist_ncalls = -1;
   diagnose = 1;
+  reach_warned = 0;
+  memory->destroy(reach_start);
+
+  // fix asph cfl: the run's time step before the fixes' init() read it
+  for (int m = 0; m < modify->nfix; m++) {
+    auto f = dynamic_cast<FixASPH *>(modify->fix[m]);
+    if (f) f->start_timestep();
+  }
 
   pick_threads();
   if (comm->me == 0)

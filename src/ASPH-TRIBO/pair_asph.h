@@ -93,6 +93,10 @@ class PairASPH : public Pair {
   int threads_keyword;        // threads N, or 0: LAMMPS' count per MPI rank
   int nthreads;               // OpenMP threads of the pair loop, set in init_style
   int warned_threads;         // the OMP_NUM_THREADS warning once per pair style
+  // the kernel's reach against the cutoff in a run (keyword reach: warn or error)
+  int reach_error;            // 1: a kernel grown past a cutoff is an error
+  int reach_warned;           // the run-time message once per run
+  double *reach_start;        // per type: the largest reach at the run's start
 
   void allocate();
   void grow_peratom();
@@ -110,6 +114,7 @@ class PairASPH : public Pair {
   void build_clusters();
   void check_atoms(double *semi_axis);
   void report(const double *semi_axis);
+  void check_reach();
   void read_material(const std::string &file, int *seen);
   void set_param(const std::string &key, const char *value);
   void set_option(const std::string &key, const char *value);
