@@ -104,6 +104,7 @@ def test_reneighbouring_on_demand():
 
 def test_two_ranks_same_message(one_rank):
     _, _, warned1 = one_rank
+    assert len(warned1) == 2
     p, _, warned2 = run(np_=2)
     assert warned2 == warned1, (warned1, warned2)
 
