@@ -3,6 +3,7 @@
 // (eq. 1-3). No LAMMPS: asph_math.h and the pair reference (asph_pair_reference.h) only.
 // Each test states the bug it catches.
 
+#include "asph_pair_math.h"
 #include "asph_pair_reference.h"
 
 #include <gtest/gtest.h>
@@ -132,6 +133,24 @@ TEST(Layout, SpdHelpers)
   A(0, 1) += 0.1;
   EXPECT_FALSE(is_spd(A));
   EXPECT_TRUE(symmetrize(A).isApprox(symmetrize(A).transpose()));
+}
+
+// The kernel-reach check's test (pair_style asph): lambda_min(G) > c without an eigen
+// solve, against the eigenvalues, on either side of lambda_min. Catches a wrong sign
+// or minor in the shifted Sylvester test (a reach past the cutoff not reported).
+TEST(Layout, MinEigenvalueAbove)
+{
+  for (double f = -170; f <= 180; f += 40)
+    for (double t = -80; t <= 90; t += 30) {
+      const Mat3 G = shape_G(0.3, 0.7, 0.45, f, 20, t);
+      const double lmin = min_eigenvalue(G);
+      double g[9];
+      store_mat9(G, g);
+      EXPECT_TRUE(asphtribo::pairmath::min_eigenvalue_above(g, lmin * (1 - 1e-9)));
+      EXPECT_FALSE(asphtribo::pairmath::min_eigenvalue_above(g, lmin * (1 + 1e-9)));
+      EXPECT_TRUE(asphtribo::pairmath::min_eigenvalue_above(g, 0.0));
+      EXPECT_FALSE(asphtribo::pairmath::min_eigenvalue_above(g, 0.8));
+    }
 }
 
 // ---------------------------------------------------------------- orientation (eq. 7-9)
