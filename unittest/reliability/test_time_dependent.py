@@ -230,10 +230,11 @@ def test_changing_step_refused(fix, pattern):
     assert "ERROR" in line
 
 
-@pytest.mark.parametrize("style", ["final 0 8.4", "scale 1.05"])
+@pytest.mark.parametrize("style", ["final 0 8.4", "delta -0.1 0.3", "scale 1.05",
+                                   "final 0 8.4 y volume"])
 def test_changing_step_followed(tmp_path, style):
-    """fix deform final/scale with remap x follow a step that changes in the run: the box
-    path is linear in the steps of the run"""
+    """fix deform final/delta/scale (and volume beside them) with remap x follow a step
+    that changes in the run: the box path is linear in the steps of the run"""
     script = block(thermal=True) + f"fix d all deform 1 x {style} remap x\n" \
         "fix int all asph cfl 0.3\n"
     starts, rows = run_path(script, (N1,), tmp_path / "path.txt")
@@ -241,5 +242,7 @@ def test_changing_step_followed(tmp_path, style):
     assert len(set(dt)) > 5, "the CFL step did not change: the case tests nothing"
     L0 = starts[0][1][0]
     for k in range(N1):
-        want = PATHS[style](L0, k + 1, N1, None)
-        assert abs(rows[k, 2] - want) < 1e-9 * want, (style, n, rows[k, 2], want)
+        want = PATHS[style.replace(" y volume", "")](L0, k + 1, N1, None)
+        assert abs(rows[k, 2] - want) < 1e-9 * want, (style, k + 1, rows[k, 2], want)
+    if "volume" in style:
+        assert np.allclose(rows[:, 2] * rows[:, 3] * rows[:, 4], 512.0, rtol=1e-12, atol=0)
