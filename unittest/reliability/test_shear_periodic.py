@@ -7,8 +7,7 @@ which shifts v of ghost atoms across the periodic b boundary by the box velocity
 uses). The atoms also drift along b, so that atoms cross the periodic boundary, where
 LAMMPS shifts their v. Every atom then sees the same neighbourhood: S must be the same
 in every layer (up to LAMMPS' lag of the box by a step, see check_uniform), and S_ab = mu
-gamma (the stress of the Jaumann rate at small strain,
-the velocity gradient of the pair being that of the lattice, a few per cent low).
+gamma (the stress of the Jaumann rate at small strain) to 0.5 %.
 Checked for xy, xz, yz, on 1, 2 and 4 ranks, newton on and off.
 
 Catches: the ghosts' vest not shifted by the box velocity (the layers next to the
@@ -46,6 +45,7 @@ asph_shape all 0.8 0.8 0.8 0 0 0 rho 1.061 u 0
 pair_style asph shear {mu}
 pair_coeff 1 1 4.5
 neighbor 0.6 bin
+neigh_modify every 1 delay 0 check yes
 velocity all ramp {comp} 0 {vtop} {grad} 0 {length} units box
 velocity all set {drift} units box sum yes
 fix d all deform 1 {tilt} erate {rate} remap v
@@ -96,8 +96,9 @@ def check_uniform(S, tilt):
     # 1.5e-4 of mu gamma here; a ghost vest without the box velocity gives 3
     assert spread < 1e-3 * MU * gamma, f"{tilt}: S differs between atoms by {spread:.3g} " \
         f"(S_{tilt}/mu from {S[:, k].min() / MU:.4g} to {S[:, k].max() / MU:.4g})"
-    # mu gamma, the velocity gradient of the pair a few per cent below the lattice's
-    assert 0.9 * MU * gamma < mean < 1.0 * MU * gamma, (tilt, mean / (MU * gamma))
+    # mu gamma; the pair's velocity gradient of the lattice is 0.9998 of the ramp's here
+    # (the sums of the truncated kernel over the lattice), S_ab/(mu gamma) 0.9992
+    assert 0.995 * MU * gamma < mean < 1.0 * MU * gamma, (tilt, mean / (MU * gamma))
     return mean
 
 
