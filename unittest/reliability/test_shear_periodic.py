@@ -8,7 +8,9 @@ uses). The atoms also drift along b, so that atoms cross the periodic boundary, 
 LAMMPS shifts their v. Every atom then sees the same neighbourhood: S must be the same
 in every layer (up to LAMMPS' lag of the box by a step, see check_uniform), and S_ab = mu
 gamma (the stress of the Jaumann rate at small strain) to 0.5 %.
-Checked for xy, xz, yz, on 1, 2 and 4 ranks, newton on and off.
+Checked for xy, xz, yz, on 1, 2 and 4 ranks, newton on and off. And the affine
+velocity gradient test of physics/test_kinematics.py through the periodic images: L = A
+and drho/dt = -rho tr(A) at every atom of a periodic block under fix deform remap v.
 
 Catches: the ghosts' vest not shifted by the box velocity (the layers next to the
 periodic boundary see a velocity jump of gamma_dot L: S_xy/mu -0.142 there against
@@ -116,3 +118,57 @@ def test_periodic_shear_ranks(tmp_path, np_, newton):
     check_uniform(S, "xy")
     assert np.abs(S - S1).max() < 1e-10 * MU, np.abs(S - S1).max()
     assert np.abs(x - x1).max() < 1e-10, np.abs(x - x1).max()
+
+
+AFFINE = r'''
+import json, numpy as np, asphtribo
+from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
+lmp = asphtribo.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+lmp.commands_string("""units micro
+atom_style asph
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+lattice sc 1.0
+region box prism 0 12 0 12 0 12 0 0 0
+create_box 1 box
+create_atoms 1 box
+mass 1 1.061
+asph_shape all 0.8 0.8 0.8 0 0 0 rho 1.061 u 0
+pair_style asph shear 0 alpha_Pi 0 beta_Pi 0
+pair_coeff 1 1 4.5
+neigh_modify every 1 delay 0 check yes
+fix int all asph G fixed
+timestep 0.001""")
+A = np.array({A})
+x = lmp.numpy.extract_atom("x")
+lmp.numpy.extract_atom("v")[:] = (x - 6.0) @ A.T
+lmp.commands_string("""fix d all deform 1 x erate {a00} y erate {a11} z erate {a22} xy erate {a01} xz erate {a02} yz erate {a12} remap v
+run 1""")
+order = np.argsort(np.array(lmp.numpy.extract_atom("id")))
+L = np.array(lmp.numpy.extract_fix("int", LMP_STYLE_ATOM, LMP_TYPE_ARRAY))[order]
+drho = np.array(lmp.numpy.extract_atom("drho"))[order]
+json.dump({{"L": L.tolist(), "drho": drho.tolist()}}, open("out.json", "w"))
+'''
+
+
+def test_affine_velocity_gradient_periodic(tmp_path):
+    """an affine velocity field v = A x through every periodic boundary (fix deform
+    remap v with the box rates of A, upper triangular as LAMMPS' box): L = A and
+    drho/dt = -rho tr(A) at every atom, the boundary layers included (the bulk test of
+    physics/test_kinematics.py, here with images)"""
+    A = [[0.1, 0.2, -0.05], [0.0, 0.05, 0.1], [0.0, 0.0, -0.25]]
+    code = AFFINE.format(A=A, a00=A[0][0], a11=A[1][1], a22=A[2][2], a01=A[0][1],
+                         a02=A[0][2], a12=A[1][2])
+    p = run_python(code, cwd=str(tmp_path))
+    assert p.returncode == 0, p.out[-3000:]
+    out = json.load(open(tmp_path / "out.json"))
+    L = np.array(out["L"]).reshape(-1, 3, 3)
+    A = np.array(A)
+    err = np.abs(L - A).max() / np.abs(A).max()
+    err_rho = np.abs(np.array(out["drho"]) + 1.061 * np.trace(A)).max() / \
+        (1.061 * abs(np.trace(A)))
+    # the kernel sums over the lattice give 2-4e-4 inside; LAMMPS places the images with
+    # the box of the step before (first order in dt here, where the box also stretches:
+    # 1.3e-3 at dt 0.001, 7.8e-4 at 0.0005); ghosts' vest without the box velocity: 3.8
+    assert err < 3e-3 and err_rho < 5e-3, (err, err_rho)
