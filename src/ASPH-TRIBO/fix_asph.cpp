@@ -82,8 +82,8 @@ const char *deform_style_name(int s)
 
 FixASPH::FixASPH(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), cfl(0.3), adaptive(0), dtmax(0.0), dt_cfl(INF), cfl_step(-1), cfl_tag(0),
-    fault_warn(0), dt_error(0), g_evolve(1), vest_remap(0), nfault(0), nfault_run(0), qout(0.0), qvisc(0.0),
-    rate_out(0.0), rate_visc(0.0), rate0(nullptr), vgrad(nullptr), gdot(nullptr)
+    fault_warn(0), dt_error(0), g_evolve(1), vest_remap(0), nfault(0), nfault_run(0), qout(0.0),
+    qvisc(0.0), rate_out(0.0), rate_visc(0.0), rate0(nullptr), vgrad(nullptr), gdot(nullptr)
 {
   if (!utils::strmatch(atom->atom_style, "^asph$"))
     error->all(FLERR, "fix asph requires atom_style asph (not {})", atom->atom_style);
