@@ -107,7 +107,9 @@ if(LAMMPS_LIBRARY)
 endif()
 
 # Python module: the package's .py files plus _config.py saying where the plugin is
-set(ASPHTRIBO_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE PATH
+# lib/, not CMAKE_INSTALL_LIBDIR: with the prefix /usr that is lib/<multiarch>, where
+# Debian's python3 does not look
+set(ASPHTRIBO_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE PATH
     "Where (under the prefix) to install the Python module asphtribo")
 set(ASPHTRIBO_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/asphtribo" CACHE PATH
     "Where (under the prefix) to install asphtriboplugin.so")
@@ -140,7 +142,8 @@ install(DIRECTORY potentials/ DESTINATION ${CMAKE_INSTALL_DATADIR}/asphtribo/pot
 # README.md links doc/...: keep that layout under the doc folder
 install(DIRECTORY doc DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/asphtribo/examples)
-install(FILES README.md LICENSE CITATION.cff CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md LICENSE CITATION.cff CHANGELOG.md cmake/debian/copyright
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # ---------------------------------------------------------------- tests
 if(ASPHTRIBO_ENABLE_TESTS)
@@ -174,4 +177,7 @@ install(CODE "execute_process(COMMAND \${CMAKE_COMMAND}
   -DBIN=\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
   \"-DPY=${_envpy}\"
   -DPLUGIN_DIR=\${CMAKE_INSTALL_PREFIX}/${ASPHTRIBO_PLUGIN_INSTALL_DIR}
-  -P ${PROJECT_SOURCE_DIR}/cmake/WriteEnvScript.cmake)")
+  -P ${PROJECT_SOURCE_DIR}/cmake/WriteEnvScript.cmake)" COMPONENT env)
+
+# ---------------------------------------------------------------- Debian package
+include(cmake/Package.cmake)

@@ -13,7 +13,8 @@ build=${1:-build}
 versions=${ASPHTRIBO_VERSIONS:-2021 2025}
 
 pkgs="lammps liblammps-dev python3-lammps libopenmpi-dev openmpi-bin libeigen3-dev
-      libgtest-dev cmake g++ make python3-numpy python3-pytest python3-matplotlib xz-utils"
+      libgtest-dev cmake g++ make python3-numpy python3-pytest python3-matplotlib xz-utils
+      dpkg-dev"
 missing=$(for p in $pkgs; do dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q "ok installed" || echo "$p"; done)
 if [ -n "$missing" ]; then
   echo "install-and-test: installing $missing"
@@ -28,7 +29,9 @@ for v in $versions; do
   case "$v" in
     2021)
       echo "install-and-test: === LAMMPS 29 Sep 2021 (Debian 12) in $build ==="
-      cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+      # prefix /usr: the Debian package's test (foundation.test_debian_package) makes
+      # the .deb of this build, which Debian installs into /usr
+      cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/usr
       cmake --build "$build" -j "$(nproc)"
       (cd "$build" && ctest --output-on-failure -j 2) || status=1
       # the loop benchmark (bench/loop_bench.py) is built on request only: that it builds

@@ -62,3 +62,8 @@ foreach(_t ${_pytests})
   set_tests_properties(${_group}.${_name} PROPERTIES ENVIRONMENT "${ASPHTRIBO_TEST_ENV}"
                        SKIP_RETURN_CODE 5 TIMEOUT 900)
 endforeach()
+
+# installs a .deb system-wide (root only; skipped otherwise): no other test beside it
+if(TEST foundation.test_debian_package)
+  set_tests_properties(foundation.test_debian_package PROPERTIES RUN_SERIAL TRUE)
+endif()
