@@ -205,7 +205,9 @@ def test_install_run_and_purge(tmp_path):
     assert not [f for f in files if "asphtribo-env.sh" in f or "__pycache__" in f]
     there_before = {f for f in files if os.path.lexists(f)}
 
-    env = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
+    # apt-get and the package's scripts without the tests' PYTHONPATH and MPI variables
+    env = {"PATH": "/usr/sbin:/usr/bin:/sbin:/bin", "HOME": str(tmp_path),
+           "DEBIAN_FRONTEND": "noninteractive", "LANG": "C.UTF-8"}
     home = str(tmp_path / "home")
     os.makedirs(home)
     listed = files
@@ -258,9 +260,15 @@ def test_install_run_and_purge(tmp_path):
         log = sorted(f for f in os.listdir(ex) if re.match(r"log\..*smooth\.g\+\+\.2$", f))[-1]
         q = bare(home, "asph-analyze friction %s/%s --skip-fraction 0.2" % (ex, log))
         assert q.returncode == 0 and re.search(r"^mu \(c_fric\[3\]\): mean ", q.stdout, re.M), q.out
+        src = subprocess.run(["/usr/bin/python3", os.path.join(SOURCE, "tools", "asph-analyze"),
+                              "friction", os.path.join(SOURCE, "examples", "smooth", log),
+                              "--skip-fraction", "0.2"], capture_output=True, text=True)
+        assert src.returncode == 0 and src.stdout.replace(os.path.join(SOURCE, "examples", "smooth"), ex) \
+            == q.stdout, (src.stdout, q.stdout)
     finally:
         r = subprocess.run(["apt-get", "purge", "-y", "-q", "asphtribo"], capture_output=True,
                            text=True, env=env, timeout=600)
+        shutil.rmtree(tmp_path / "pkg", ignore_errors=True)    # the staged tree and the .deb
     assert r.returncode == 0, r.stdout + r.stderr
     assert not installed("asphtribo")
     left = [f for f in listed if f not in there_before and os.path.lexists(f)]
