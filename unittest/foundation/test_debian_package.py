@@ -235,6 +235,15 @@ def test_install_run_and_purge(tmp_path):
         # the same numbers, to the last digit printed, as the build tree's lmp_asph
         ref = run_lmp(script, cwd=str(tmp_path))
         assert ref.returncode == 0 and thermo(ref.stdout) == got, (thermo(ref.stdout), got)
+        # and on 2 ranks, with the MPI runtime the package depends on
+        q = bare(home, "mpirun --allow-run-as-root --oversubscribe -np 2 lmp_asph -in in.first",
+                 hide)
+        grid = re.search(r"(\d+) by (\d+) by (\d+) MPI processor grid", q.out)
+        assert q.returncode == 0 and grid and \
+            int(grid[1]) * int(grid[2]) * int(grid[3]) == 2, q.out[-3000:]
+        two = thermo(q.stdout)
+        assert set(two) == set(got) and all(abs(a - b) <= 1e-7 * abs(a) + 1e-12 for step in got
+                                            for a, b in zip(got[step], two[step])), (got, two)
         if not hide:
             # no namespace to hide the source tree in: the path compiled in at least
             assert b"/usr/share/asphtribo/potentials" in open("/usr/bin/lmp_asph", "rb").read()
