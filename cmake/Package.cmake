@@ -102,5 +102,10 @@ set(CPACK_ASPHTRIBO_CHECK_FILES
     "${ASPHTRIBO_DEB_PYDIR}/asphtribo_tools/__init__.py"
     "${CMAKE_INSTALL_FULL_BINDIR}/lmp_asph"
     "${CMAKE_INSTALL_FULL_DATADIR}/asphtribo/potentials/SiO2_alpha.asph")
+# where that python3 looks for modules (-E: whatever PYTHONPATH says here)
+execute_process(COMMAND ${Python3_EXECUTABLE} -E -c "import sys; print(';'.join(sys.path))"
+                OUTPUT_VARIABLE CPACK_ASPHTRIBO_PYTHON_PATH OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(CPACK_ASPHTRIBO_PYDIR "${ASPHTRIBO_DEB_PYDIR}")
+set(CPACK_ASPHTRIBO_PYTHON "${Python3_EXECUTABLE}")
 set(CPACK_PRE_BUILD_SCRIPTS ${CMAKE_CURRENT_LIST_DIR}/PackageCheck.cmake)
 include(CPack)

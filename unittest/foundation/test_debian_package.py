@@ -86,7 +86,9 @@ def first_input():
     """The README's first input and the thermo rows it says it prints."""
     with open(os.path.join(SOURCE, "README.md")) as f:
         text = f.read()
-    section = re.search(r"^## A first input\n(.*?)(?=^## )", text, re.M | re.S).group(1)
+    m = re.search(r"^## A first input\n(.*?)(?=^## )", text, re.M | re.S)
+    assert m, "README.md has no section '## A first input'"
+    section = m.group(1)
     blocks = re.findall(r"((?:^(?:    .*)?\n)+)", section, re.M)
     blocks = ["\n".join(l[4:] for l in b.splitlines()).strip() + "\n" for b in blocks if b.strip()]
     script = blocks[0]
@@ -269,11 +271,12 @@ def test_install_run_and_purge(tmp_path):
         log = sorted(f for f in os.listdir(ex) if re.match(r"log\..*smooth\.g\+\+\.2$", f))[-1]
         q = bare(home, "asph-analyze friction %s/%s --skip-fraction 0.2" % (ex, log))
         assert q.returncode == 0 and re.search(r"^mu \(c_fric\[3\]\): mean ", q.stdout, re.M), q.out
+        here = os.path.join(SOURCE, "examples", "smooth")
         src = subprocess.run(["/usr/bin/python3", os.path.join(SOURCE, "tools", "asph-analyze"),
-                              "friction", os.path.join(SOURCE, "examples", "smooth", log),
-                              "--skip-fraction", "0.2"], capture_output=True, text=True)
-        assert src.returncode == 0 and src.stdout.replace(os.path.join(SOURCE, "examples", "smooth"), ex) \
-            == q.stdout, (src.stdout, q.stdout)
+                              "friction", os.path.join(here, log), "--skip-fraction", "0.2"],
+                             capture_output=True, text=True)
+        assert src.returncode == 0 and src.stdout.replace(here, ex) == q.stdout, \
+            (src.stdout, q.stdout)
     finally:
         r = subprocess.run(["apt-get", "purge", "-y", "-q", "asphtribo"], capture_output=True,
                            text=True, env=env, timeout=600)
