@@ -82,6 +82,18 @@ def test_cpack_refuses_a_prefix_other_than_usr(tmp_path):
     assert not [f for f in os.listdir(tmp_path) if f.endswith(".deb")]
 
 
+def test_cpack_refuses_a_python_folder_python3_does_not_search(tmp_path):
+    if cache("CMAKE_INSTALL_PREFIX") != "/usr":
+        pytest.skip("cpack refuses this build's prefix first")
+    # CMAKE_INSTALL_LIBDIR's dist-packages, the old default: lib/x86_64-linux-gnu under /usr
+    bad = "/usr/%s/python3/dist-packages" % cache("CMAKE_INSTALL_LIBDIR")
+    p = cpack(tmp_path, "-D", "CPACK_ASPHTRIBO_PYDIR=" + bad)
+    said = " ".join((p.stdout + p.stderr).split())
+    assert p.returncode != 0 and "the Python modules would go to %s, where /usr/bin/python3 " \
+        "does not look" % bad in said, p.stdout + p.stderr
+    assert not [f for f in os.listdir(tmp_path) if f.endswith(".deb")]
+
+
 def first_input():
     """The README's first input and the thermo rows it says it prints."""
     with open(os.path.join(SOURCE, "README.md")) as f:
