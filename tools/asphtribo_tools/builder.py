@@ -161,6 +161,35 @@ def build(slider=(30, 30, 10), substrate=(80, 50, 10), n_am=0.0, n_wl=None,
     zpad = 3.0 * C_Z if zpad is None else float(zpad)
     contact_layers = int(contact_layers)
     n_am = float(n_am)
+    _check(substrate=(nxs, nys, nzs), slider=(nxl, nyl, nzl), n_am=n_am, n_wl=n_wl,
+           rough=rough, gap=gap, contact_layers=contact_layers, zpad=zpad,
+           wave_axis=wave_axis)
+    s = _Surfaces(nxs, nys, nzs, n_am, n_wl, rough, wave_axis)
+    s.place_slider(nxl, nyl, nzl, center)
+    xs, ts = s.substrate_sites(contact_layers)
+    nsub = sum(len(t) for t in ts)
+    more_x, more_t = s.slider_sites(contact_layers, gap)
+    x = np.concatenate(xs + more_x)
+    types = np.concatenate(ts + more_t).astype(int)
+    zlo = -zpad if zpad > 0 else -1e-6
+    zhi = float(x[:, 2].max()) + (zpad if zpad > 0 else 1e-6)
+    box = ((0.0, s.Lx), (0.0, s.Ly), (zlo, zhi))
+    info = _info(s, x, types, nsub, box, gap=gap, rough=rough, n_am=n_am, n_wl=n_wl,
+                 wave_axis=wave_axis, contact_layers=contact_layers)
+    system = System(x, types, box, info)
+    system.band = band_masks(x, types, gap)
+    for name, sel in (("slider", types >= 4), ("substrate", (types == 1) | (types == 2))):
+        info["contact_counts"][name] = {
+            "surface": int((types == (5 if name == "slider" else 2)).sum()),
+            "band": int(system.band[name].sum()), "columns": n_columns(x[sel])}
+    return system
+
+
+def _check(substrate, slider, n_am, n_wl, rough, gap, contact_layers, zpad, wave_axis):
+    """BuildError for a set-up that cannot be built (all but the amplitude's depth,
+    which needs the surface: _Surfaces.place_slider)."""
+    nxs, nys, nzs = substrate
+    nxl, nyl, nzl = slider
     if min(nxs, nys) < 1 or nzs < 2:
         raise BuildError("substrate %d x %d x %d: need nx, ny >= 1 and nz >= 2 (a fixed "
                          "bottom layer and a contact layer)" % (nxs, nys, nzs))
@@ -194,96 +223,118 @@ def build(slider=(30, 30, 10), substrate=(80, 50, 10), n_am=0.0, n_wl=None,
                          "is not a whole number of wavelengths N_wl = %g |l_a|"
                          % (nxs, float(n_wl)))
 
-    Lx, Ly = nxs * A_X, nys * B_Y
-    jrows = np.arange(nys)
-    yrow = (jrows + 0.5) * B_Y
 
-    def row_x(j, i_lo, n):
-        # sites of row j: x = i a + j b_x (mod Lx), shifted by a/4 off the box edge
-        frac = (0.25 - 0.5 * (j % 2)) % 1.0
-        return (np.arange(i_lo, i_lo + n) + frac) * A_X
+def _row_x(j, i_lo, n):
+    """x of the sites i_lo .. i_lo + n - 1 of row j: x = i a + j b_x (mod Lx), shifted
+    by a/4 off the box edge."""
+    frac = (0.25 - 0.5 * (j % 2)) % 1.0
+    return (np.arange(i_lo, i_lo + n) + frac) * A_X
 
-    # conformal profile, column by column (row j, site i): index of the highest
-    # substrate layer below z_s(y), or z_s(x) for the wave along x
-    xcol = np.array([row_x(j, 0, nxs) for j in jrows])
-    ycol = np.repeat(yrow[:, None], nxs, axis=1)
-    zs = (nzs - 0.5) * C_Z + sinusoid(xcol if wave_axis == "x" else ycol, n_am, n_wl,
-                                      wave_axis)
-    p = np.ceil(zs / C_Z - 1e-9).astype(int) - 1
-    warnings = wave_warnings(p, n_am, n_wl)
-    if rough == "both":
-        ktop, kbot = p, p + 1
-    elif rough == "substrate":
-        ktop, kbot = p, np.full(p.shape, p.max() + 1)
-    else:  # slider
-        ktop = np.full(p.shape, nzs - 1)
-        kbot = p - p.min() + nzs
-    j0 = (nys - nyl) // 2 if center else 0
-    i0 = (nxs - nxl) // 2 if center else 0
-    srows = np.arange(j0, j0 + nyl)
-    ksl_top = int(kbot[j0:j0 + nyl, i0:i0 + nxl].max()) + nzl - 1
-    if ktop.min() < 1:
-        raise BuildError("substrate nz = %d layers is too thin for amplitude N_am = %g "
-                         "(%.4g um): its surface reaches the fixed bottom layer; need "
-                         "nz >= %d" % (nzs, n_am, n_am * C_Z, nzs + 1 - int(ktop.min())))
 
-    xs, ts = [], []
-    shift = np.array([0.0, 0.0, gap - C_Z])
-    # the columns within r_cut in the plane: its own, the two beside it in its row and
-    # the two nearest in each neighbouring row (those are a/2 off in x: even rows meet
-    # sites i-1, i of the odd rows, odd rows sites i, i+1 of the even rows)
-    jj = np.arange(nys)[:, None, None]
-    ii = np.arange(nxs)[None, :, None]
-    dj = np.array([0, 0, 0, -1, -1, 1, 1])[None, None, :]
-    dio = np.array([0, -1, 1, 0, 1, 0, 1])[None, None, :] * (jj % 2)
-    die = np.array([0, -1, 1, -1, 0, -1, 0])[None, None, :] * (1 - jj % 2)
-    nb_j, nb_i = jj + dj, ii + dio + die                       # unwrapped
-    nb_jw, nb_iw = nb_j % nys, nb_i % nxs
-    in_rows = (nb_jw >= j0) & (nb_jw < j0 + nyl)               # rows under the slider
-    in_slider = (nb_j >= j0) & (nb_j < j0 + nyl) & (nb_i >= i0) & (nb_i < i0 + nxl)
-    big = np.iinfo(int).max // 2
-    sub_own = ktop[nb_jw, nb_iw].min(axis=2)
-    sub_other = np.where(in_rows, kbot[nb_jw, nb_iw], big).min(axis=2)
-    sl_own = np.where(in_slider, kbot[nb_jw, nb_iw], -big).max(axis=2)
-    sl_other = ktop[nb_jw, nb_iw].max(axis=2)
+class _Surfaces:
+    """The two facing surfaces, column by column (row j, site i): ktop, the highest
+    substrate layer, and kbot, the lowest slider layer, conformal to the sinusoid."""
 
-    # substrate
-    for j in jrows:
-        xr = row_x(j, 0, nxs)
-        for k in range(0, int(ktop[j].max()) + 1):
-            on = k <= ktop[j]
-            t = np.where((k > sub_own[j] - contact_layers)
-                         | (k > sub_other[j] - 1 - contact_layers), 2, 1)
-            if k == 0:
-                t = np.full(nxs, 3)
-            xs.append(np.column_stack([xr, np.full(nxs, yrow[j]),
-                                       np.full(nxs, k * C_Z)])[on])
-            ts.append(t[on])
-    nsub = sum(len(t) for t in ts)
-    # slider
-    sl_cols = slice(i0, i0 + nxl)
-    for j in srows:
-        xr = row_x(j, i0, nxl)
-        kb = kbot[j, sl_cols]
-        for k in range(int(kb.min()), ksl_top + 1):
-            on = k >= kb
-            t = np.where((k < sl_own[j, sl_cols] + contact_layers)
-                         | (k < sl_other[j, sl_cols] + 1 + contact_layers), 5, 4)
-            xs.append((np.column_stack([xr, np.full(nxl, yrow[j]), np.full(nxl, k * C_Z)])
-                       + shift)[on])
-            ts.append(t[on])
-    x = np.concatenate(xs)
-    types = np.concatenate(ts).astype(int)
-    zlo = -zpad if zpad > 0 else -1e-6
-    zhi = float(x[:, 2].max()) + (zpad if zpad > 0 else 1e-6)
-    box = ((0.0, Lx), (0.0, Ly), (zlo, zhi))
-    # what was built
-    sub_top = ktop * C_Z
+    def __init__(self, nxs, nys, nzs, n_am, n_wl, rough, wave_axis):
+        self.nxs, self.nys, self.nzs = nxs, nys, nzs
+        self.n_am = n_am
+        self.Lx, self.Ly = nxs * A_X, nys * B_Y
+        self.jrows = np.arange(nys)
+        self.yrow = (self.jrows + 0.5) * B_Y
+        # index of the highest substrate layer below z_s(y), or z_s(x) for the wave
+        # along x
+        xcol = np.array([_row_x(j, 0, nxs) for j in self.jrows])
+        ycol = np.repeat(self.yrow[:, None], nxs, axis=1)
+        zs = (nzs - 0.5) * C_Z + sinusoid(xcol if wave_axis == "x" else ycol, n_am, n_wl,
+                                          wave_axis)
+        p = np.ceil(zs / C_Z - 1e-9).astype(int) - 1
+        self.p = p
+        self.warnings = wave_warnings(p, n_am, n_wl)
+        if rough == "both":
+            self.ktop, self.kbot = p, p + 1
+        elif rough == "substrate":
+            self.ktop, self.kbot = p, np.full(p.shape, p.max() + 1)
+        else:  # slider
+            self.ktop = np.full(p.shape, nzs - 1)
+            self.kbot = p - p.min() + nzs
+
+    def place_slider(self, nxl, nyl, nzl, center):
+        """The slider's first row j0 and site i0, its top layer; the depth of each
+        column's contact with its neighbours (the contact layers' extent)."""
+        nxs, nys, nzs = self.nxs, self.nys, self.nzs
+        ktop, kbot = self.ktop, self.kbot
+        self.nxl, self.nyl, self.nzl = nxl, nyl, nzl
+        self.j0 = j0 = (nys - nyl) // 2 if center else 0
+        self.i0 = i0 = (nxs - nxl) // 2 if center else 0
+        self.ksl_top = int(kbot[j0:j0 + nyl, i0:i0 + nxl].max()) + nzl - 1
+        if ktop.min() < 1:
+            raise BuildError("substrate nz = %d layers is too thin for amplitude N_am = %g "
+                             "(%.4g um): its surface reaches the fixed bottom layer; need "
+                             "nz >= %d" % (nzs, self.n_am, self.n_am * C_Z,
+                                           nzs + 1 - int(ktop.min())))
+        # the columns within r_cut in the plane: its own, the two beside it in its row
+        # and the two nearest in each neighbouring row (those are a/2 off in x: even rows
+        # meet sites i-1, i of the odd rows, odd rows sites i, i+1 of the even rows)
+        jj = np.arange(nys)[:, None, None]
+        ii = np.arange(nxs)[None, :, None]
+        dj = np.array([0, 0, 0, -1, -1, 1, 1])[None, None, :]
+        dio = np.array([0, -1, 1, 0, 1, 0, 1])[None, None, :] * (jj % 2)
+        die = np.array([0, -1, 1, -1, 0, -1, 0])[None, None, :] * (1 - jj % 2)
+        nb_j, nb_i = jj + dj, ii + dio + die                       # unwrapped
+        nb_jw, nb_iw = nb_j % nys, nb_i % nxs
+        in_rows = (nb_jw >= j0) & (nb_jw < j0 + nyl)               # rows under the slider
+        in_slider = (nb_j >= j0) & (nb_j < j0 + nyl) & (nb_i >= i0) & (nb_i < i0 + nxl)
+        big = np.iinfo(int).max // 2
+        self.sub_own = ktop[nb_jw, nb_iw].min(axis=2)
+        self.sub_other = np.where(in_rows, kbot[nb_jw, nb_iw], big).min(axis=2)
+        self.sl_own = np.where(in_slider, kbot[nb_jw, nb_iw], -big).max(axis=2)
+        self.sl_other = ktop[nb_jw, nb_iw].max(axis=2)
+
+    def substrate_sites(self, contact_layers):
+        """Positions and types of the substrate, layer by layer of each row."""
+        xs, ts = [], []
+        nxs = self.nxs
+        for j in self.jrows:
+            xr = _row_x(j, 0, nxs)
+            for k in range(0, int(self.ktop[j].max()) + 1):
+                on = k <= self.ktop[j]
+                t = np.where((k > self.sub_own[j] - contact_layers)
+                             | (k > self.sub_other[j] - 1 - contact_layers), 2, 1)
+                if k == 0:
+                    t = np.full(nxs, 3)
+                xs.append(np.column_stack([xr, np.full(nxs, self.yrow[j]),
+                                           np.full(nxs, k * C_Z)])[on])
+                ts.append(t[on])
+        return xs, ts
+
+    def slider_sites(self, contact_layers, gap):
+        """Positions and types of the slider, `gap` above the substrate."""
+        xs, ts = [], []
+        nxl, i0 = self.nxl, self.i0
+        shift = np.array([0.0, 0.0, gap - C_Z])
+        sl_cols = slice(i0, i0 + nxl)
+        for j in np.arange(self.j0, self.j0 + self.nyl):
+            xr = _row_x(j, i0, nxl)
+            kb = self.kbot[j, sl_cols]
+            for k in range(int(kb.min()), self.ksl_top + 1):
+                on = k >= kb
+                t = np.where((k < self.sl_own[j, sl_cols] + contact_layers)
+                             | (k < self.sl_other[j, sl_cols] + 1 + contact_layers), 5, 4)
+                xs.append((np.column_stack([xr, np.full(nxl, self.yrow[j]),
+                                            np.full(nxl, k * C_Z)]) + shift)[on])
+                ts.append(t[on])
+        return xs, ts
+
+
+def _info(s, x, types, nsub, box, gap, rough, n_am, n_wl, wave_axis, contact_layers):
+    """What was built (System.info; contact_counts filled by build)."""
+    sub_top = s.ktop * C_Z
     info = {
         "lattice": {"l_a": L_A.tolist(), "l_b": L_B.tolist(), "l_c": L_C.tolist(),
                     "particles_per_cell": 1, "cell_volume_um3": cell_volume(),
                     "mass_pg": MASS, "mass_over_cell_volume": MASS / cell_volume()},
-        "substrate_sites": [nxs, nys, nzs], "slider_sites": [nxl, nyl, nzl],
+        "substrate_sites": [s.nxs, s.nys, s.nzs],
+        "slider_sites": [s.nxl, s.nyl, s.nzl],
         "box": [list(b) for b in box],
         "counts": {"substrate": int(nsub), "slider": int(len(types) - nsub),
                    "total": int(len(types)),
@@ -294,27 +345,21 @@ def build(slider=(30, 30, 10), substrate=(80, 50, 10), n_am=0.0, n_wl=None,
         "wavelength_um": (float(n_wl) * B_PAPER if n_wl else None),
         "wave_axis": wave_axis,
         "contact_layers": contact_layers,
-        "slider_origin_sites": [int(i0), int(j0)],
+        "slider_origin_sites": [int(s.i0), int(s.j0)],
         "substrate_top_z_range_um": [float(sub_top.min()), float(sub_top.max())],
     }
     info["contact_counts"] = {}
-    band = band_masks(x, types, gap)
-    for name, sel in (("slider", types >= 4), ("substrate", (types == 1) | (types == 2))):
-        info["contact_counts"][name] = {
-            "surface": int((types == (5 if name == "slider" else 2)).sum()),
-            "band": int(band[name].sum()), "columns": n_columns(x[sel])}
-    info["warnings"] = warnings
+    info["warnings"] = s.warnings
     if n_am > 0:
+        p = s.p
         info["wave_layers"] = float(p.max() - p.min()) / 2.0
         lam = float(n_wl) * B_PAPER
         info["max_slope"] = 2 * math.pi * n_am * C_Z / lam
         info["mean_abs_slope"] = 4 * n_am * C_Z / lam        # mean |dz/ds| of the sinusoid
         # a wave along x is refused unless periodic in x; it is constant along y
         info["periodic_in_y"] = bool(wave_axis == "x"
-                                     or abs(Ly / lam - round(Ly / lam)) < 1e-9)
-    system = System(x, types, box, info)
-    system.band = band
-    return system
+                                     or abs(s.Ly / lam - round(s.Ly / lam)) < 1e-9)
+    return info
 
 
 def wave_warnings(p, n_am, n_wl):
@@ -455,7 +500,7 @@ def report(system, compare_paper=False):
     return "\n".join(lines)
 
 
-def main(argv=None):
+def _parser():
     import argparse
 
     from . import add_version
@@ -519,20 +564,30 @@ def main(argv=None):
                     help="include file of group commands (default OUTPUT with .groups)")
     ap.add_argument("--info", default=None,
                     help="also write what was built as JSON to this file")
+    return ap
+
+
+def _sizes(a):
+    """(slider, substrate) site counts from the options --paper, --slider,
+    --substrate, --um."""
+    if a.paper:
+        return size_from_um(PAPER_SLIDER_UM), size_from_um(PAPER_SUBSTRATE_UM)
+    sl = a.slider or (30, 30, 10)
+    su = a.substrate or (80, 50, 10)
+    if a.um:
+        return size_from_um(sl), size_from_um(su)
+    for v in list(sl) + list(su):
+        if v != int(v):
+            raise BuildError("size %g: site counts must be whole numbers "
+                             "(use --um for lengths)" % v)
+    return sl, su
+
+
+def main(argv=None):
+    ap = _parser()
     a = ap.parse_args(argv)
     try:
-        if a.paper:
-            sl, su = size_from_um(PAPER_SLIDER_UM), size_from_um(PAPER_SUBSTRATE_UM)
-        else:
-            sl = a.slider or (30, 30, 10)
-            su = a.substrate or (80, 50, 10)
-            if a.um:
-                sl, su = size_from_um(sl), size_from_um(su)
-            else:
-                for v in list(sl) + list(su):
-                    if v != int(v):
-                        raise BuildError("size %g: site counts must be whole numbers "
-                                         "(use --um for lengths)" % v)
+        sl, su = _sizes(a)
         system = build(sl, su, n_am=a.n_am, n_wl=a.n_wl, rough=a.rough, gap=a.gap,
                        contact_layers=a.contact_layers, zpad=a.zpad,
                        wave_axis=a.wave_axis)
