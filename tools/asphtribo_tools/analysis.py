@@ -66,6 +66,8 @@ import sys
 
 import numpy as np
 
+from .common import fmt_g
+
 # Column names tried, in order, when the user names none (case-insensitive).
 DEFAULT_COLUMNS = {
     "time": ["Time", "v_time", "v_t"],
@@ -670,16 +672,12 @@ def sweep_points(path, x, y, status="ok", from_logs=False, **friction_kw):
 
 # ---------------------------------------------------------------------------- CLI
 
-def _fmt(v):
-    return "nan" if v is None or (isinstance(v, float) and math.isnan(v)) else "%.6g" % v
-
-
 def _period_line(p):
     how = {"auto": "found from %s" % p["column"], "lattice": "the lattice spacing",
            "given": "given"}[p["source"]]
     return ("whole periods: %d x %s um (%s), window %s to %s um" % (
-        p["n_periods"], _fmt(p["period"]), how, _fmt(p["window"][0]),
-        _fmt(p["window"][1])))
+        p["n_periods"], fmt_g(p["period"]), how, fmt_g(p["window"][0]),
+        fmt_g(p["window"][1])))
 
 
 def _period_args(p, signal):
@@ -703,7 +701,9 @@ def _window_args(p, signal):
                    help="log tables: last (default), all, or a table index")
     _period_args(p, signal)
 
-def _friction_args(p):
+def add_friction_args(p):
+    """The column, sliding and window options of asph-analyze friction (also
+    asph-plot's)."""
     p.add_argument("--time", help="time column (default: Time)")
     p.add_argument("--step", help="step column, with --dt when there is no time column")
     p.add_argument("--dt", type=float, help="time step, us (time = step * dt)")
@@ -725,7 +725,8 @@ def _friction_args(p):
     _window_args(p, "mu")
 
 
-def _friction_kw(a):
+def friction_kwargs(a):
+    """friction_analysis()'s keywords from the options of add_friction_args."""
     return dict(time=a.time, step=a.step, dt=a.dt, ffri=a.ffri, fnor=a.fnor, mu=a.mu,
                 distance=a.distance, V=a.V, t0=a.t0, skip_distance=a.skip_distance,
                 skip_fraction=a.skip_fraction, reversal=a.reversal,
@@ -733,7 +734,7 @@ def _friction_kw(a):
                 period_from=a.period_from)
 
 
-def main(argv=None):
+def _parser():
     import argparse
 
     from . import add_version
@@ -754,7 +755,7 @@ def main(argv=None):
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("friction", help="mu mean/min/max in the steady window, stick/slip")
     p.add_argument("file", help="LAMMPS log or CSV")
-    _friction_args(p)
+    add_friction_args(p)
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     e = sub.add_parser("energy", help="energy balance (compute tribo/energy) over the "
                        "steady window")
@@ -782,77 +783,92 @@ def main(argv=None):
     q.add_argument("--at", type=float, nargs="*", default=[],
                    help="also evaluate the fit at these x")
     q.add_argument("--json", action="store_true", help="print the results as JSON")
-    _friction_args(q)
-    a = ap.parse_args(argv)
+    add_friction_args(q)
+    return ap
+
+
+def _friction_report(a, r):
+    m = r["mu"]
+    lines = ["%s: %d samples, sliding distance %s um; steady window from %s um "
+             "(%d samples)" % (a.file, r["n_samples"], fmt_g(r["sliding_distance"]),
+                               fmt_g(r["steady_from_distance"]), r["n_steady"])]
+    if "period" in r:
+        lines.append(_period_line(r["period"]))
+    lines.append("mu (%s): mean %s  min %s  max %s  std %s" % (
+        r["columns"]["mu"], fmt_g(m["mean"]), fmt_g(m["min"]), fmt_g(m["max"]),
+        fmt_g(m["std"])))
+    for k in ("ffri", "fnor"):
+        if k in r:
+            lines.append("%s (%s): mean %s  min %s  max %s" % (
+                k, r["columns"][k], fmt_g(r[k]["mean"]), fmt_g(r[k]["min"]),
+                fmt_g(r[k]["max"])))
+    if "stick_slip" in r:
+        s = r["stick_slip"]
+        lines.append("stick-slip (h = %s): %d stick, %d slip; stick %s us, slip %s us, "
+                     "stick/slip %s; period %s us, amplitude %s" % (
+                         fmt_g(s["reversal"]), s["n_stick"], s["n_slip"],
+                         fmt_g(s["stick_time"]), fmt_g(s["slip_time"]), fmt_g(s["ratio"]),
+                         fmt_g(s["period"]), fmt_g(s["amplitude"])))
+    return lines
+
+
+def _energy_report(a, r):
+    d = r["delta"]
+    lines = ["%s: energy balance over %s to %s um of sliding" % (
+        a.file, fmt_g(r["window"][0]), fmt_g(r["window"][1]))]
+    if "period" in r:
+        lines.append(_period_line(r["period"]))
+    lines.append("in:      W_in %s (anchors' work)" % fmt_g(d["W_in"]))
+    lines.append("out:     E_damp %s (damping)  Q_out %s (to held atoms)" % (
+        fmt_g(d["E_damp"]), fmt_g(d["Q_out"])))
+    lines.append("stored:  KE %s  U %s (viscous heating %s)  U_spr %s  U_con %s  "
+                 "U_load %s" % tuple(fmt_g(d[k]) for k in
+                                     ("KE", "U", "Q_visc", "U_spr", "U_con", "U_load")))
+    for k, v in r["parts"].items():
+        lines.append("part:    %s %s" % (k, fmt_g(v)))
+    lines.append("residual %s = %s of the largest flow %s" % (
+        fmt_g(r["residual"]), fmt_g(r["relative_residual"]), fmt_g(r["largest_flow"])))
+    if r["share_of_W_in"]:
+        lines.append("share of W_in: " + "  ".join(
+            "%s %s" % (k, fmt_g(v)) for k, v in r["share_of_W_in"].items()))
+    return lines
+
+
+def _fit(a):
+    kw = friction_kwargs(a) if a.from_logs else {}
+    x, y = sweep_points(a.file, a.x, a.y, a.status or None, a.from_logs, **kw)
+    r = linear_fit(x, y)
+    r["x"], r["y"] = a.x, ("mu_mean(from logs)" if a.from_logs else a.y)
+    r["points"] = [[float(u), float(v)] for u, v in zip(x, y)]
+    r["at"] = {str(v): r["slope"] * v + r["intercept"] for v in a.at}
+    return r
+
+
+def _fit_report(a, r):
+    lines = ["%s = %s * %s + %s   (r^2 = %s, %d points, %s in [%s, %s])" % (
+        r["y"], fmt_g(r["slope"]), a.x, fmt_g(r["intercept"]), fmt_g(r["r2"]),
+        r["n"], a.x, fmt_g(r["x_min"]), fmt_g(r["x_max"])),
+        "extrapolated to %s = 0: %s" % (a.x, fmt_g(r["intercept"]))]
+    lines += ["at %s = %s: %s" % (a.x, k, fmt_g(v)) for k, v in r["at"].items()]
+    return lines
+
+
+def main(argv=None):
+    a = _parser().parse_args(argv)
     try:
         if a.cmd == "friction":
-            r = friction_analysis(load_series(a.file, a.run), **_friction_kw(a))
-            if a.json:
-                print(json.dumps(r, indent=1))
-                return 0
-            m = r["mu"]
-            print("%s: %d samples, sliding distance %s um; steady window from %s um "
-                  "(%d samples)" % (a.file, r["n_samples"], _fmt(r["sliding_distance"]),
-                                    _fmt(r["steady_from_distance"]), r["n_steady"]))
-            if "period" in r:
-                print(_period_line(r["period"]))
-            print("mu (%s): mean %s  min %s  max %s  std %s" % (
-                r["columns"]["mu"], _fmt(m["mean"]), _fmt(m["min"]), _fmt(m["max"]),
-                _fmt(m["std"])))
-            for k in ("ffri", "fnor"):
-                if k in r:
-                    print("%s (%s): mean %s  min %s  max %s" % (
-                        k, r["columns"][k], _fmt(r[k]["mean"]), _fmt(r[k]["min"]),
-                        _fmt(r[k]["max"])))
-            if "stick_slip" in r:
-                s = r["stick_slip"]
-                print("stick-slip (h = %s): %d stick, %d slip; stick %s us, slip %s us, "
-                      "stick/slip %s; period %s us, amplitude %s" % (
-                          _fmt(s["reversal"]), s["n_stick"], s["n_slip"],
-                          _fmt(s["stick_time"]), _fmt(s["slip_time"]), _fmt(s["ratio"]),
-                          _fmt(s["period"]), _fmt(s["amplitude"])))
+            r = friction_analysis(load_series(a.file, a.run), **friction_kwargs(a))
+            report = _friction_report
         elif a.cmd == "energy":
             r = energy_analysis(load_series(a.file, a.run), a.prefix, a.part, a.time,
                                 a.distance, a.V, a.t0, a.skip_distance, a.skip_fraction,
                                 a.period, a.period_from)
-            if a.json:
-                print(json.dumps(r, indent=1))
-                return 0
-            d = r["delta"]
-            print("%s: energy balance over %s to %s um of sliding" % (
-                a.file, _fmt(r["window"][0]), _fmt(r["window"][1])))
-            if "period" in r:
-                print(_period_line(r["period"]))
-            print("in:      W_in %s (anchors' work)" % _fmt(d["W_in"]))
-            print("out:     E_damp %s (damping)  Q_out %s (to held atoms)" % (
-                _fmt(d["E_damp"]), _fmt(d["Q_out"])))
-            print("stored:  KE %s  U %s (viscous heating %s)  U_spr %s  U_con %s  "
-                  "U_load %s" % tuple(_fmt(d[k]) for k in
-                                      ("KE", "U", "Q_visc", "U_spr", "U_con", "U_load")))
-            for k, v in r["parts"].items():
-                print("part:    %s %s" % (k, _fmt(v)))
-            print("residual %s = %s of the largest flow %s" % (
-                _fmt(r["residual"]), _fmt(r["relative_residual"]), _fmt(r["largest_flow"])))
-            if r["share_of_W_in"]:
-                print("share of W_in: " + "  ".join(
-                    "%s %s" % (k, _fmt(v)) for k, v in r["share_of_W_in"].items()))
+            report = _energy_report
         else:
-            kw = _friction_kw(a) if a.from_logs else {}
-            x, y = sweep_points(a.file, a.x, a.y, a.status or None, a.from_logs, **kw)
-            r = linear_fit(x, y)
-            r["x"], r["y"] = a.x, ("mu_mean(from logs)" if a.from_logs else a.y)
-            r["points"] = [[float(u), float(v)] for u, v in zip(x, y)]
-            r["at"] = {str(v): r["slope"] * v + r["intercept"] for v in a.at}
-            if a.json:
-                print(json.dumps(r, indent=1))
-                return 0
-            print("%s = %s * %s + %s   (r^2 = %s, %d points, %s in [%s, %s])" % (
-                r["y"], _fmt(r["slope"]), a.x, _fmt(r["intercept"]), _fmt(r["r2"]),
-                r["n"], a.x, _fmt(r["x_min"]), _fmt(r["x_max"])))
-            print("extrapolated to %s = 0: %s" % (a.x, _fmt(r["intercept"])))
-            for k, v in r["at"].items():
-                print("at %s = %s: %s" % (a.x, k, _fmt(v)))
+            r = _fit(a)
+            report = _fit_report
     except (AnalysisError, OSError) as e:
         print("asph-analyze: error: %s" % e, file=sys.stderr)
         return 2
+    print(json.dumps(r, indent=1) if a.json else "\n".join(report(a, r)))
     return 0

@@ -39,6 +39,7 @@ import numpy as np
 
 from . import add_version
 from . import analysis
+from .common import child_env, first_error, fmt_g, fmt_short, pyplot, save_png
 
 # the paper's numbers (its text; 5d's slope from its N_am = 3 mean and intercept)
 PAPER = {
@@ -203,19 +204,6 @@ def command(case, ctx):
     return cmd + ["-log", "log." + case.name, "-screen", "none"]
 
 
-def child_env(np_=1):
-    keep = ("OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM",
-            "OMPI_MCA_rmaps_base_oversubscribe")
-    env = {k: v for k, v in os.environ.items()
-           if k in keep or not k.startswith(("OMPI_", "PMIX_", "OPAL_", "PRTE_", "PMI_"))}
-    if hasattr(os, "geteuid") and os.geteuid() == 0:      # mpirun refuses root otherwise
-        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-    if np_ > 1:                      # one thread per rank: the ranks fill the cores
-        env.setdefault("OMP_NUM_THREADS", "1")
-    return env
-
-
 def run_case(case, ctx, say):
     rundir = ctx["rundir"]
     log = os.path.join(rundir, "log." + case.name)
@@ -230,7 +218,7 @@ def run_case(case, ctx, say):
         out.flush()
         try:
             p = subprocess.run(cmd, cwd=rundir, stdout=out, stderr=subprocess.STDOUT,
-                               env=child_env(ctx["np"]), timeout=ctx["timeout"])
+                               env=child_env(ranks=ctx["np"]), timeout=ctx["timeout"])
             rc = p.returncode
         except subprocess.TimeoutExpired:
             rc = "timeout"
@@ -242,23 +230,10 @@ def run_case(case, ctx, say):
         case.status = "ok"
     else:
         case.status = "failed"
-        case.error = _first_error(log, os.path.join(rundir, "out." + case.name)) or \
+        case.error = first_error(log, os.path.join(rundir, "out." + case.name))[:160] or \
             "exit %s" % rc
     say("  %-40s %s in %.0f s%s" % (case.name, case.status, case.wall,
                                      (": " + case.error) if case.error else ""))
-
-
-def _first_error(*paths):
-    """The first line starting with ERROR (not an input line that prints one)."""
-    for p in paths:
-        try:
-            with open(p, errors="replace") as f:
-                for line in f:
-                    if line.startswith("ERROR"):
-                        return line.strip()[:160]
-        except OSError:
-            pass
-    return ""
 
 
 # ---------------------------------------------------------------------------- numbers
@@ -301,38 +276,28 @@ class Row:
 
     def cells(self):
         num = isinstance(self.ours, (int, float)) and not isinstance(self.ours, bool)
-        paper = self.paper if isinstance(self.paper, str) else _g(self.paper)
-        ours = _g(self.ours) if num else str(self.ours)
+        paper = self.paper if isinstance(self.paper, str) else fmt_short(self.paper)
+        ours = fmt_short(self.ours) if num else str(self.ours)
         w = within(self.ours, self.paper if not isinstance(self.paper, str) else
                    (0.0 if self.paper.startswith(("0 ", "0(")) else None)) if num else "-"
         return [self.fig, self.quantity, paper, ours, w]
 
 
-def _g(v):
-    if v is None:
-        return "-"
-    if isinstance(v, float) and not np.isfinite(v):
-        return "nan"
-    return "%.4g" % v if abs(v) >= 1e-3 or v == 0 else "%.2g" % v
-
-
 # ---------------------------------------------------------------------------- figures
-
-def _plt():
-    from . import plots
-    return plots._plt()
-
 
 def _save(fig, path):
     fig.tight_layout()
-    fig.savefig(path, dpi=100, format="png")
-    _plt().close(fig)
+    save_png(fig, path, dpi=100)
+
+
+def _paper_cell(p):
+    return p if isinstance(p, str) else fmt_short(p)
 
 
 def _write_table(path, rows):
     """A figure's table: case, quantity, ours, paper (numbers to 6 digits)."""
     def cell(v):
-        return v if isinstance(v, str) else ("%.6g" % v if v is not None else "-")
+        return v if isinstance(v, str) else fmt_g(v, none="-")
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["case", "quantity", "ours", "paper"])
@@ -356,7 +321,7 @@ def _label(case):
 def fig_2(letter, cases, out):
     col, what, unit = {"a": ("c_fric[1]", "friction force", "ffri"),
                        "b": ("c_fric[2]", "normal force", "fnor")}[letter]
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 6))
     table = []
     for n, c in enumerate(cases):
@@ -395,7 +360,7 @@ def _band(ax, paper=True):
 
 
 def fig_mu_curves(name, cases, out, title):
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 6))
     table = []
     for n, c in enumerate(cases):
@@ -441,7 +406,7 @@ def fig_3b(cases, out):
                   ["fit", "intercept", fit["intercept"], PAPER["mu_5uN"] - 5 * pslope],
                   ["fit", "r^2", fit["r2"], "linear"]]
     _write_table(os.path.join(out, "fig3b.csv"), table)
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 6))
     ax.plot(x, y, "o", ms=7, label="ours (load per particle of the paper's load)")
     if fit:
@@ -482,7 +447,7 @@ def fig_4a(cases, out):
 
 
 def fig_4b(cases, out):
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     table, worst = [], 0.0
     for n, c in enumerate(cases):
@@ -528,7 +493,7 @@ def fig_5c(cases, out):
     table.append(["all", "(max - min) / mean of the mean mu over N_wl", spread,
                   "0 (nearly independent)"])
     _write_table(os.path.join(out, "fig5c.csv"), table)
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 6))
     ax.plot(wl, mean, "o-", label="ours, mean mu")
     ax.plot(wl, mx, "s--", label="ours, max mu")
@@ -559,7 +524,7 @@ def fig_5d(cases, out):
                   ["fit", "intercept (N_am -> 0)", fit["intercept"], PAPER["sin_intercept"]],
                   ["fit", "r^2", fit["r2"], "linear"]]
     _write_table(os.path.join(out, "fig5d.csv"), table)
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 6))
     ax.plot(am, mean, "o", ms=7, label="ours, mean mu (N_wl = 12)")
     xx = np.linspace(0, max(4, am.max()), 20)
@@ -644,20 +609,20 @@ def make_figures(mode="quick", out="figures", figures=None, np_=2, mpirun="mpiru
     rows = []
     for f in FIGURES:
         if f not in figs:
-            rows += [[f, q, _g(p) if not isinstance(p, str) else p, "not run (--only)", "-"]
+            rows += [[f, q, _paper_cell(p), "not run (--only)", "-"]
                      for q, p in PLACEHOLDER[f]]
             continue
         bad = [c for c in figs[f] if not c.ok]
         if bad or not figs[f]:
             why = bad[0].error if bad else "no data files"
-            rows += [[f, q, _g(p) if not isinstance(p, str) else p,
+            rows += [[f, q, _paper_cell(p),
                       "not available (%s)" % why, "-"] for q, p in PLACEHOLDER[f]]
             continue
         try:
             rows += [r.cells() for r in MAKERS[f](figs[f], out)]
         except (KeyError, ValueError, IndexError, analysis.AnalysisError) as e:
             say("asph-figures: Fig. %s: %s: %s" % (f, type(e).__name__, e))
-            rows += [[f, q, _g(p) if not isinstance(p, str) else p,
+            rows += [[f, q, _paper_cell(p),
                       "not available (%s: %s)" % (type(e).__name__, e), "-"]
                      for q, p in PLACEHOLDER[f]]
     write_summary(out, rows, mode, cases, wall)

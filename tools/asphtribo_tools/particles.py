@@ -16,6 +16,8 @@ import re
 
 import numpy as np
 
+from .common import pyplot, save_png
+
 
 class DumpError(Exception):
     pass
@@ -150,7 +152,6 @@ def particles_plot(dump, output, color="type", frame=-1, view="xz", scale="auto"
                    depth=None, radii=None, quat=None, cmap="viridis", crange=None, clabel=None,
                    size=(8, 4), dpi=100, title=None):
     """Draw one frame of `dump` as ellipses to the PNG `output`; returns (output, info)."""
-    from . import plots
     if view not in VIEWS:
         raise DumpError("view %r: one of %s" % (view, ", ".join(VIEWS)))
     fr = read_dump(dump, frame)
@@ -173,7 +174,7 @@ def particles_plot(dump, output, color="type", frame=-1, view="xz", scale="auto"
         s = float(scale)
     semi, angle = shadows(s * r, R, view)
     order = np.argsort(-pos[:, k])                       # far (large depth) first
-    plt = plots._plt()
+    plt = pyplot()
     from matplotlib.collections import EllipseCollection
     fig, ax = plt.subplots(figsize=size)
     i, j = AXES[view[0]], AXES[view[1]]
@@ -213,5 +214,5 @@ def particles_plot(dump, output, color="type", frame=-1, view="xz", scale="auto"
     ax.set_title(title if title is not None else "%s, step %d, %d particles, radii x %.3g"
                  % (os.path.basename(dump), fr["step"], len(pos), s), fontsize=9)
     fig.tight_layout()
-    out = plots._save(fig, output, dpi)
+    out = save_png(fig, output, dpi)
     return out, {"step": fr["step"], "n": len(pos), "scale": s}

@@ -19,25 +19,12 @@ import sys
 import numpy as np
 
 from . import analysis
+from . import particles
+from .common import pyplot, save_png
 
 
 # coinciding curves (the paper's shapes and orientations) stay visible
 LINESTYLES = ["-", "--", "-.", ":"]
-
-
-def _plt():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
-def _save(fig, path, dpi):
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    fig.savefig(path, dpi=dpi, format="png")
-    _plt().close(fig)
-    return path
 
 
 def _scale_force(unit):
@@ -48,7 +35,7 @@ def friction_plot(files, output, labels=None, size=(8, 6), dpi=100, force_unit="
                   title=None, shade=True, **kw):
     """F_fri, F_nor and mu against sliding distance; kw: analysis.friction_analysis
     column and window options."""
-    plt = _plt()
+    plt = pyplot()
     labels = labels or [os.path.basename(f) for f in files]
     fig, axes = plt.subplots(3, 1, figsize=size, sharex=True)
     s = _scale_force(force_unit)
@@ -81,14 +68,14 @@ def friction_plot(files, output, labels=None, size=(8, 6), dpi=100, force_unit="
     if title:
         axes[0].set_title(title)
     fig.tight_layout()   # keeps the figure size: the PNG is size * dpi pixels
-    return _save(fig, output, dpi)
+    return save_png(fig, output, dpi)
 
 
 def xy_fit_plot(csvfile, x, y, output, from_logs=False, status="ok", size=(8, 6),
                 dpi=100, xlabel=None, ylabel="mean friction coefficient", xscale=1.0,
                 fit=True, mark_zero=False, title=None, **kw):
     """A sweep's y (default mu_mean) against x, with the linear fit y = a x + b."""
-    plt = _plt()
+    plt = pyplot()
     xs, ys = analysis.sweep_points(csvfile, x, y, status, from_logs, **kw)
     xs = xs * xscale
     fig, ax = plt.subplots(figsize=size)
@@ -110,7 +97,7 @@ def xy_fit_plot(csvfile, x, y, output, from_logs=False, status="ok", size=(8, 6)
     if title:
         ax.set_title(title)
     fig.tight_layout()   # keeps the figure size: the PNG is size * dpi pixels
-    return _save(fig, output, dpi)
+    return save_png(fig, output, dpi)
 
 
 def g_columns(series):
@@ -127,7 +114,7 @@ def gtensor_plot(file, output, columns=None, labels=None, time=None, relative=Fa
                  size=(8, 6), dpi=100, run="last", title=None):
     """Mean G_ij against time: diagonal and off-diagonal elements in two panels (their
     scales differ); relative: G_ij(t) - G_ij(0), one panel."""
-    plt = _plt()
+    plt = pyplot()
     ser = analysis.load_series(file, run)
     cols = columns or g_columns(ser)
     if not cols:
@@ -160,7 +147,7 @@ def gtensor_plot(file, output, columns=None, labels=None, time=None, relative=Fa
     if title:
         axes[0].set_title(title)
     fig.tight_layout()   # keeps the figure size: the PNG is size * dpi pixels
-    return _save(fig, output, dpi)
+    return save_png(fig, output, dpi)
 
 
 def _is_diag(c):
@@ -175,11 +162,6 @@ def _size(s):
         return float(w), float(h)
     except ValueError:
         raise argparse.ArgumentTypeError("%r: give WxH in inches, e.g. 8x6" % s) from None
-
-
-def _dump_error():
-    from .particles import DumpError
-    return DumpError
 
 
 def _scale_arg(s):
@@ -232,7 +214,7 @@ def _particles_args(sub):
     return p
 
 
-def main(argv=None):
+def _parser():
     import argparse
 
     from . import add_version
@@ -265,7 +247,7 @@ def main(argv=None):
     p.add_argument("--label", nargs="+", help="one label per file")
     p.add_argument("--force-unit", choices=("uN", "nN", "mN"), default="uN",
                    help="force axis unit (data in nN, units micro; default uN)")
-    analysis._friction_args(p)
+    analysis.add_friction_args(p)
     common(p)
     for name, x in (("load", "load"), ("wavelength", "N_wl"), ("amplitude", "N_am")):
         q = sub.add_parser(name, help="mean mu vs %s from a sweep CSV, with the fit" % x)
@@ -281,7 +263,7 @@ def main(argv=None):
         q.add_argument("--no-fit", action="store_true", help="draw the points only, no fit")
         q.add_argument("--from-logs", action="store_true",
                        help="y = steady mean mu from each row's log")
-        analysis._friction_args(q)
+        analysis.add_friction_args(q)
         common(q)
     g = sub.add_parser("gtensor", help="mean G_ij vs time")
     g.add_argument("file", help="LAMMPS log or CSV")
@@ -293,35 +275,43 @@ def main(argv=None):
                    help="log tables: last (default), all, or a table index")
     common(g)
     _particles_args(sub)
-    a = ap.parse_args(argv)
+    return ap
+
+
+def _plot(a):
+    """Draw what the parsed arguments `a` ask for; returns the PNG's path."""
+    if a.cmd == "friction":
+        return friction_plot(a.files, a.output, labels=a.label, size=a.size, dpi=a.dpi,
+                             force_unit=a.force_unit, title=a.title, run=a.run,
+                             **analysis.friction_kwargs(a))
+    if a.cmd == "particles":
+        out, info = particles.particles_plot(
+            a.dump, a.output or a.dump + ".png", color=a.color, frame=a.frame,
+            view=a.view, scale=a.scale, depth=a.depth, radii=a.radii, quat=a.quat,
+            cmap=a.cmap, crange=a.crange, clabel=a.clabel, size=a.size, dpi=a.dpi,
+            title=a.title)
+        print("frame at step %d: %d particles, radii x %.4g"
+              % (info["step"], info["n"], info["scale"]))
+        return out
+    if a.cmd == "gtensor":
+        return gtensor_plot(a.file, a.output, columns=a.columns, labels=a.label,
+                            time=a.time, relative=a.relative, size=a.size, dpi=a.dpi,
+                            run=a.run, title=a.title)
+    default_lab = {"load": "load", "wavelength": "N_wl (wavelength / |l_b|)",
+                   "amplitude": "N_am (amplitude / |l_c|)"}[a.cmd]
+    kw = analysis.friction_kwargs(a) if a.from_logs else {}
+    return xy_fit_plot(a.csv, a.x, a.y, a.output, from_logs=a.from_logs,
+                       status=a.status or None, size=a.size, dpi=a.dpi,
+                       xlabel=a.xlabel or default_lab, ylabel=a.ylabel, xscale=a.xscale,
+                       fit=not a.no_fit, mark_zero=(a.cmd == "amplitude"), title=a.title,
+                       **kw)
+
+
+def main(argv=None):
+    a = _parser().parse_args(argv)
     try:
-        if a.cmd == "friction":
-            out = friction_plot(a.files, a.output, labels=a.label, size=a.size, dpi=a.dpi,
-                                force_unit=a.force_unit, title=a.title, run=a.run,
-                                **{k: v for k, v in analysis._friction_kw(a).items()})
-        elif a.cmd == "particles":
-            from . import particles
-            out, info = particles.particles_plot(
-                a.dump, a.output or a.dump + ".png", color=a.color, frame=a.frame,
-                view=a.view, scale=a.scale, depth=a.depth, radii=a.radii, quat=a.quat,
-                cmap=a.cmap, crange=a.crange, clabel=a.clabel, size=a.size, dpi=a.dpi,
-                title=a.title)
-            print("frame at step %d: %d particles, radii x %.4g"
-                  % (info["step"], info["n"], info["scale"]))
-        elif a.cmd == "gtensor":
-            out = gtensor_plot(a.file, a.output, columns=a.columns, labels=a.label,
-                               time=a.time, relative=a.relative, size=a.size, dpi=a.dpi,
-                               run=a.run, title=a.title)
-        else:
-            default_lab = {"load": "load", "wavelength": "N_wl (wavelength / |l_b|)",
-                           "amplitude": "N_am (amplitude / |l_c|)"}[a.cmd]
-            kw = analysis._friction_kw(a) if a.from_logs else {}
-            out = xy_fit_plot(a.csv, a.x, a.y, a.output, from_logs=a.from_logs,
-                              status=a.status or None, size=a.size, dpi=a.dpi,
-                              xlabel=a.xlabel or default_lab, ylabel=a.ylabel,
-                              xscale=a.xscale, fit=not a.no_fit,
-                              mark_zero=(a.cmd == "amplitude"), title=a.title, **kw)
-    except (analysis.AnalysisError, OSError, KeyError, _dump_error()) as e:
+        out = _plot(a)
+    except (analysis.AnalysisError, OSError, KeyError, particles.DumpError) as e:
         print("asph-plot: error: %s" % e, file=sys.stderr)
         return 2
     print("wrote %s" % out)

@@ -57,6 +57,7 @@ import tempfile
 import time
 
 from . import analysis
+from .common import child_env, first_error, fmt_exact
 
 TMP_VAR = "__asph_sweep_value"
 STATUSES = ("ok", "failed", "timeout")
@@ -86,20 +87,6 @@ def mpi_world():
     return rank, size
 
 
-def child_env():
-    """Environment for a child process: without what a surrounding MPI job leaves in
-    ours (a child mpirun or singleton would take it as its own), with this package
-    importable."""
-    env = {k: v for k, v in os.environ.items()
-           if k in ("OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM",
-                    "OMPI_MCA_rmaps_base_oversubscribe")
-           or not k.startswith(("OMPI_", "PMIX_", "OPAL_", "PRTE_", "PMI_", "HYDRA_"))}
-    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    env["PYTHONPATH"] = here + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH")
-                                else "")
-    return env
-
-
 def _safe(s):
     return re.sub(r"[^A-Za-z0-9.+=-]", "_", str(s))[:80] or "_"
 
@@ -112,28 +99,12 @@ def header(var, results):
     return ["point", var, "status"] + list(results) + ["elapsed_s", "log", "error"]
 
 
-def _first_error(*texts):
-    for t in texts:
-        for line in (t or "").splitlines():
-            if "ERROR" in line:
-                return line.strip()
-    return ""
-
-
 def _read_text(path, limit=2_000_000):
     try:
         with open(path, errors="replace") as f:
             return f.read(limit)
     except OSError:
         return ""
-
-
-def _fmt(v):
-    if v is None:
-        return ""
-    if isinstance(v, float):
-        return repr(v)
-    return str(v)
 
 
 class CsvStore:
@@ -183,7 +154,7 @@ class CsvStore:
         if not self.writer:
             return
         with open(self.path, "a", newline="") as f:
-            csv.writer(f).writerow([_fmt(row.get(c)) for c in self.columns])
+            csv.writer(f).writerow([fmt_exact(row.get(c)) for c in self.columns])
             f.flush()
             os.fsync(f.fileno())
 
@@ -291,26 +262,7 @@ def run_sweep(input, var, values, csv, results=(), set_vars=None, logdir=None,
     extra_args: more LAMMPS command-line arguments. Returns the CSV's rows (rank 0;
     other ranks: the rows they know of)."""
     out = out or sys.stdout
-    values = [str(v) for v in values]
-    results = [str(r) for r in results]
-    if not values:
-        raise SweepError("no values to sweep")
-    dup = sorted({v for v in values if values.count(v) > 1})
-    if dup:
-        raise SweepError("values repeated: %s" % ", ".join(dup))
-    names = {}
-    for v in values:
-        names.setdefault(log_name(var, v), []).append(v)
-    clash = [vs for vs in names.values() if len(vs) > 1]
-    if clash:
-        raise SweepError("values %s would share one log file name: make them differ in "
-                         "letters, digits or . + = -" % " and ".join(clash[0]))
-    bad = [n for n in results if n in ("point", var, "status", "elapsed_s", "log", "error")
-           or not n]
-    if bad or len(set(results)) != len(results):
-        raise SweepError("results %s: names must be unique and not a CSV column of the "
-                         "sweep itself" % results)
-    set_vars = list(set_vars.items()) if isinstance(set_vars, dict) else list(set_vars or [])
+    values, results, set_vars = _checked_args(var, values, results, set_vars)
     input = os.path.abspath(input)
     if not os.path.isfile(input):
         raise SweepError("input script %s not found" % input)
@@ -335,21 +287,9 @@ def run_sweep(input, var, values, csv, results=(), set_vars=None, logdir=None,
 
     if retry_failed:
         store.drop({r[var] for r in store.rows if r["status"] != "ok"}, var)
+    else:
+        _record_ended_points(store, var, values, logdir, rel, say)
     done = {r[var] for r in store.rows}
-    # A point whose run ended the process (in-process modes) left its marker (written
-    # before the run, removed once its row is in the CSV) and an ERROR in its log.
-    # Markers of such points are left in place: every MPI rank must see them.
-    for k, v in enumerate(values):
-        lp = os.path.join(logdir, log_name(var, v))
-        if (v not in done and not retry_failed and os.path.exists(lp + ".running")
-                and os.path.exists(lp)):
-            err = _first_error(_read_text(lp))
-            if err:
-                store.append({"point": k + 1, var: v, "status": "failed", "log": rel(lp),
-                              "error": err + " (recorded on restart)"})
-                done.add(v)
-                say("[%d/%d] %s=%s failed in an earlier attempt: %s" %
-                    (k + 1, len(values), var, v, err))
     todo = [(k, v) for k, v in enumerate(values) if v not in done]
     say("%s: %d points, %d already in %s, %d to run%s" % (
         os.path.basename(input), len(values), len(values) - len(todo),
@@ -358,8 +298,7 @@ def run_sweep(input, var, values, csv, results=(), set_vars=None, logdir=None,
         (" (in-process)" if inproc else
          " (each in a child process%s)" % (" under '%s'" % launcher if launcher else ""))))
     t_start = time.time()
-    ran = 0
-    for k, v in todo:
+    for ran, (k, v) in enumerate(todo, 1):
         lp = os.path.join(logdir, log_name(var, v))
         say("[%d/%d] %s=%s running" % (k + 1, len(values), var, v))
         t0 = time.time()
@@ -368,44 +307,97 @@ def run_sweep(input, var, values, csv, results=(), set_vars=None, logdir=None,
             with open(lp + ".running", "w") as f:
                 f.write("%s\n" % csv)
         if inproc:
-            prev = os.getcwd()
-            os.chdir(cwd)
-            try:
-                _, vals = run_point_inprocess(input, var, v, set_vars, lp, results,
-                                              extra_args)
-                status, err = "ok", ""
-            except Exception as e:  # a LAMMPS built with exceptions raises
-                vals, status, err = {}, "failed", "%s: %s" % (type(e).__name__, e)
-            finally:
-                os.chdir(prev)
+            vals, status, err = _run_here(input, var, v, set_vars, lp, results,
+                                          extra_args, cwd)
         else:
             vals, status, err = _run_child(input, var, v, set_vars, lp, results,
                                            extra_args, launcher, cwd, timeout)
         elapsed = time.time() - t0
-        ran += 1
-        if writer:
-            vals, missing = collect(lp, results, vals) if status == "ok" else (vals, [])
-            if missing and not err:
-                err = "no value for: " + ", ".join(missing)
-            row.update({n: vals.get(n) for n in results})
-            row.update({"status": status, "elapsed_s": round(elapsed, 3), "error": err})
-            store.append(row)
-            try:
-                os.remove(lp + ".running")
-            except OSError:
-                pass
-            left = len(todo) - ran
-            eta = (time.time() - t_start) / ran * left
-            shown = ", ".join("%s=%s" % (n, _fmt(vals.get(n))) for n in results[:4])
-            say("[%d/%d] %s=%s %s in %.1f s%s%s | elapsed %.1f s, ETA %.1f s" % (
-                k + 1, len(values), var, v, status, elapsed,
-                (": " + shown) if shown and status == "ok" else "",
-                (" (" + err + ")") if err else "", time.time() - t_start, eta))
-        else:
+        if not writer:
             row.update({"status": status})
             store.rows.append(row)
-    say("done: %d points run, %s" % (ran, csv))
+            continue
+        vals, err = _store_point(store, row, results, lp, vals, status, err, elapsed)
+        eta = (time.time() - t_start) / ran * (len(todo) - ran)
+        shown = ", ".join("%s=%s" % (n, fmt_exact(vals.get(n))) for n in results[:4])
+        say("[%d/%d] %s=%s %s in %.1f s%s%s | elapsed %.1f s, ETA %.1f s" % (
+            k + 1, len(values), var, v, status, elapsed,
+            (": " + shown) if shown and status == "ok" else "",
+            (" (" + err + ")") if err else "", time.time() - t_start, eta))
+    say("done: %d points run, %s" % (len(todo), csv))
     return store.rows
+
+
+def _store_point(store, row, results, log, vals, status, err, elapsed):
+    """The point's row, with the results not given as variables read from its `log`,
+    into the CSV; its marker removed. Returns (values, error)."""
+    vals, missing = collect(log, results, vals) if status == "ok" else (vals, [])
+    if missing and not err:
+        err = "no value for: " + ", ".join(missing)
+    row.update({n: vals.get(n) for n in results})
+    row.update({"status": status, "elapsed_s": round(elapsed, 3), "error": err})
+    store.append(row)
+    try:
+        os.remove(log + ".running")
+    except OSError:
+        pass
+    return vals, err
+
+
+def _checked_args(var, values, results, set_vars):
+    """values and results as lists of strings, set_vars as (name, value) pairs;
+    SweepError for repeated values, values that share a log name, bad result names."""
+    values = [str(v) for v in values]
+    results = [str(r) for r in results]
+    if not values:
+        raise SweepError("no values to sweep")
+    dup = sorted({v for v in values if values.count(v) > 1})
+    if dup:
+        raise SweepError("values repeated: %s" % ", ".join(dup))
+    names = {}
+    for v in values:
+        names.setdefault(log_name(var, v), []).append(v)
+    clash = [vs for vs in names.values() if len(vs) > 1]
+    if clash:
+        raise SweepError("values %s would share one log file name: make them differ in "
+                         "letters, digits or . + = -" % " and ".join(clash[0]))
+    bad = [n for n in results if n in ("point", var, "status", "elapsed_s", "log", "error")
+           or not n]
+    if bad or len(set(results)) != len(results):
+        raise SweepError("results %s: names must be unique and not a CSV column of the "
+                         "sweep itself" % results)
+    set_vars = list(set_vars.items()) if isinstance(set_vars, dict) else list(set_vars or [])
+    return values, results, set_vars
+
+
+def _record_ended_points(store, var, values, logdir, rel, say):
+    """A point whose run ended the process (in-process modes) left its marker (written
+    before the run, removed once its row is in the CSV) and an ERROR in its log: its
+    row, as failed. The markers are left in place: every MPI rank must see them."""
+    done = {r[var] for r in store.rows}
+    for k, v in enumerate(values):
+        lp = os.path.join(logdir, log_name(var, v))
+        if v in done or not os.path.exists(lp + ".running") or not os.path.exists(lp):
+            continue
+        err = first_error(lp)
+        if err:
+            store.append({"point": k + 1, var: v, "status": "failed", "log": rel(lp),
+                          "error": err + " (recorded on restart)"})
+            say("[%d/%d] %s=%s failed in an earlier attempt: %s" %
+                (k + 1, len(values), var, v, err))
+
+
+def _run_here(input, var, value, set_vars, log, results, extra, cwd):
+    """One point in this process, in `cwd`. Returns (values, status, error)."""
+    prev = os.getcwd()
+    os.chdir(cwd)
+    try:
+        _, vals = run_point_inprocess(input, var, value, set_vars, log, results, extra)
+        return vals, "ok", ""
+    except Exception as e:  # a LAMMPS built with exceptions raises
+        return {}, "failed", "%s: %s" % (type(e).__name__, e)
+    finally:
+        os.chdir(prev)
 
 
 def _die_with_parent_of(parent):
@@ -448,7 +440,7 @@ def _run_child(input, var, value, set_vars, log, results, extra, launcher, cwd, 
         with open(outp, "w") as fo:
             # the child stays in the sweep's process group (Ctrl-C, kill of the group
             # take it along) and is killed when the sweep dies (PR_SET_PDEATHSIG)
-            p = subprocess.Popen(cmd, cwd=cwd, env=child_env(), stdout=fo,
+            p = subprocess.Popen(cmd, cwd=cwd, env=child_env(tools_path=True), stdout=fo,
                                  stderr=subprocess.STDOUT,
                                  preexec_fn=_die_with_parent_of(os.getpid()))
             try:
@@ -466,7 +458,7 @@ def _run_child(input, var, value, set_vars, log, results, extra, launcher, cwd, 
             if not text.strip():
                 os.remove(outp)
             return vals, "ok", ""
-        err = _first_error(_read_text(log), text) or (
+        err = first_error(log, outp) or (
             "exit code %d%s: %s" % (rc, " (the script ended the process, e.g. by quit, "
                                     "before its results were read)" if rc == 0 else "",
                                     " | ".join(text.strip().splitlines()[-3:])))
