@@ -7,6 +7,7 @@ fail run in a subprocess (run_lmp / expect_error)."""
 import os
 import re
 import subprocess
+import sys
 import tempfile
 
 BUILD = os.environ.get("ASPHTRIBO_BUILD", "")
@@ -15,7 +16,8 @@ LMP_ASPH = os.environ.get("ASPHTRIBO_LMP_ASPH", "lmp_asph")
 PLUGIN = os.environ.get("ASPHTRIBO_PLUGIN", "asphtriboplugin.so")
 PLUGIN_HOST_LMP = os.environ.get("ASPHTRIBO_PLUGIN_HOST_LMP", "")
 MPIEXEC = os.environ.get("ASPHTRIBO_MPIEXEC") or "mpirun"
-PYTHON = "/usr/bin/python3"
+# the python3 the build was configured with (CMake's Python3_EXECUTABLE)
+PYTHON = os.environ.get("ASPHTRIBO_PYTHON") or sys.executable
 # LAMMPS' version (YYYYMMDD) that this build is against; from 2022 on (tested: 4 Feb
 # 2025) PLUGIN unloads plugins at `clear` and LAMMPS_PLUGIN_PATH reloads them
 LAMMPS_VERSION = int(os.environ.get("ASPHTRIBO_LAMMPS_VERSION", "20210929"))
@@ -117,7 +119,7 @@ def run_lmp(script, np=1, exe=None, args=(), cwd=None, timeout=600, env=None):
 
 
 def run_python(code, np=1, cwd=None, timeout=600, env=None):
-    """Run Python code (text) with Debian's python3, optionally under mpirun, with `env`
+    """Run Python code (text) with PYTHON, optionally under mpirun, with `env`
     added to the environment."""
     cwd = cwd or tempfile.mkdtemp(prefix="asph-")
     path = os.path.join(cwd, "script.py")

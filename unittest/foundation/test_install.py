@@ -6,7 +6,8 @@ import subprocess
 
 import pytest
 
-from asph_testutil import BUILD, LAMMPS_PYTHON_DIR, PLUGIN_HOST_LMP, SOURCE, clean_env, run_lmp
+from asph_testutil import (BUILD, LAMMPS_PYTHON_DIR, PLUGIN_HOST_LMP, PYTHON, SOURCE,
+                           clean_env, run_lmp)
 
 SCRIPT = """plugin load {plugin}
 units micro
@@ -87,6 +88,6 @@ def test_installed_python_module(prefix, tmp_path):
     # the installed module only, not the build tree's (and that LAMMPS' lammps module)
     env["PYTHONPATH"] = ":".join(d for d in (LAMMPS_PYTHON_DIR, pydir) if d)
     env.pop("ASPHTRIBO_PLUGIN", None)
-    p = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True, env=env,
+    p = subprocess.run([PYTHON, "-c", code], capture_output=True, text=True, env=env,
                        cwd=str(tmp_path))
     assert p.returncode == 0 and "natoms 8" in p.stdout, p.stdout + p.stderr

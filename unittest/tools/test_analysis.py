@@ -17,7 +17,7 @@ if TOOLS not in sys.path:
 
 from asphtribo_tools import analysis as A  # noqa: E402
 
-PY = "/usr/bin/python3"
+from asph_testutil import PYTHON as PY  # noqa: E402
 LMP = os.environ.get("ASPHTRIBO_LMP_ASPH", "")
 
 LOG = """LAMMPS (29 Sep 2021 - Update 2)

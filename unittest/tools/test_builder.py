@@ -17,7 +17,7 @@ if TOOLS not in sys.path:
 
 from asphtribo_tools import builder as B  # noqa: E402
 
-PY = "/usr/bin/python3"
+from asph_testutil import PYTHON as PY  # noqa: E402
 LMP = os.environ.get("ASPHTRIBO_LMP_ASPH", "")
 C = 0.7373
 

@@ -13,7 +13,7 @@ import pytest
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = os.environ.get("ASPHTRIBO_SOURCE") or os.path.dirname(os.path.dirname(HERE))
 TOOLS = os.path.join(SRC, "tools")
-PY = "/usr/bin/python3"
+from asph_testutil import PYTHON as PY  # noqa: E402
 ERROR = re.compile(r"^asph-\w+(?: \w+)?: error: \S")
 
 

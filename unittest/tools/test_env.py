@@ -10,7 +10,7 @@ import subprocess
 
 import pytest
 
-from asph_testutil import BUILD, SOURCE
+from asph_testutil import BUILD, PYTHON, SOURCE
 
 ENV_SCRIPT = os.path.join(BUILD, "asphtribo-env.sh")
 pytestmark = pytest.mark.skipif(not os.path.isfile(ENV_SCRIPT),
@@ -34,8 +34,8 @@ def sh(script, cwd=None, env_script=ENV_SCRIPT):
 def test_paths_and_modules():
     p = sh("command -v lmp_asph; command -v asph-build; command -v asph-sweep; "
            "echo $LAMMPS_PLUGIN_PATH; "
-           "/usr/bin/python3 -c 'import asphtribo, asphtribo_tools; "
-           "print(asphtribo.__file__); print(asphtribo_tools.__file__)'")
+           "\"%s\" -c 'import asphtribo, asphtribo_tools; "
+           "print(asphtribo.__file__); print(asphtribo_tools.__file__)'" % PYTHON)
     assert p.returncode == 0, p.out
     lines = p.stdout.split()
     assert lines[0] == os.path.join(BUILD, "lmp_asph")
@@ -87,8 +87,8 @@ def test_the_install_has_its_own(tmp_path):
     assert p.returncode == 0, p.stdout + p.stderr
     script = os.path.join(pre, "bin", "asphtribo-env.sh")
     q = sh("command -v lmp_asph; command -v asph-plot; asph-build --version; "
-           "/usr/bin/python3 -c 'import asphtribo, asphtribo_tools; "
-           "print(asphtribo.plugin_path()); print(asphtribo_tools.__file__)'",
+           "\"%s\" -c 'import asphtribo, asphtribo_tools; "
+           "print(asphtribo.plugin_path()); print(asphtribo_tools.__file__)'" % PYTHON,
            cwd=str(tmp_path), env_script=script)
     assert q.returncode == 0, q.out
     out = q.stdout.splitlines()

@@ -15,7 +15,7 @@ if TOOLS not in sys.path:
 
 from asphtribo_tools import plots as P  # noqa: E402
 
-PY = "/usr/bin/python3"
+from asph_testutil import PYTHON as PY  # noqa: E402
 C0 = (0x1F, 0x77, 0xB4)          # matplotlib's first line colour
 
 

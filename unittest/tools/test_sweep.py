@@ -24,7 +24,7 @@ if TOOLS not in sys.path:
 
 from asphtribo_tools import sweep as S  # noqa: E402
 
-PY = "/usr/bin/python3"
+from asph_testutil import PYTHON as PY  # noqa: E402
 # C++ exceptions always on in LAMMPS 8 Feb 2023+ (asph_testutil.EXCEPTIONS)
 EXCEPTIONS = int(os.environ.get("ASPHTRIBO_LAMMPS_VERSION", "20210929")) >= 20230208
 MPIEXEC = os.environ.get("ASPHTRIBO_MPIEXEC") or "mpirun"
