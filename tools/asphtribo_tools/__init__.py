@@ -11,6 +11,8 @@ Modules (each has a command-line front end in ``tools/``):
 * :mod:`asphtribo_tools.plots`    -- ``asph-plot``: the paper's figures as PNG.
 * :mod:`asphtribo_tools.figures`  -- ``asph-figures``: every quantitative figure of the
   paper by one command (runs the examples' small systems; tables beside the paper's).
+* :mod:`asphtribo_tools.common`   -- what the tools share: a run's error line, the
+  environment of the runs they start, number formats, the plot set-up.
 
 Only numpy and matplotlib (Debian's python3-* packages) are needed; the sweep runner
 also needs Debian's python3-lammps (and ASPH-TRIBO's ``asphtribo`` module for the
