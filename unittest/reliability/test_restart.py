@@ -12,10 +12,14 @@ atom order), read on 1, 2 or 4 ranks. The single uninterrupted `run N+M` differs
 both by the integrator's error (1.4e-8 relative in x, 1.4e-6 in v here), not by lost
 state; `run M pre no` would continue it exactly but is not possible across processes.
 
-The sweep runner's side (each point recorded when it finishes; killed at random and
-restarted, only the missing points run) is in unittest/tools/test_sweep.py:
-test_kill_and_resume_runs_each_point_once and
-test_killed_at_random_times_every_point_exactly_once.
+The same stack with compute tribo/energy, written on 2 ranks and read on 1 and on 4:
+the continuation equals the writing process' own (1e-10), and the uninterrupted run
+within stated bounds (test_written_on_2_ranks_read_on_1_and_4).
+
+The sweep runner's side (each point recorded when it finishes; killed and restarted,
+only the points without a row run, so a point killed between its end and its row runs
+again) is in unittest/tools/test_sweep.py: test_kill_and_resume_runs_each_point_once
+and test_killed_at_known_points_every_point_exactly_once.
 
 Catches: state that a restart file does not carry (the spring's sliding time, the
 damping energy, pair settings, G and S), and fixes whose first step after a restart
@@ -88,6 +92,8 @@ def save(name):
     for k, n in (("v", 3), ("rho", 1), ("esph", 1), ("smd_data_9", 9), ("smd_stress", 6)):
         out[k] = list(lmp.gather_atoms(k, 1, n))
     out["fri"] = np.array(lmp.numpy.extract_compute("fri", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)).tolist()
+    if {energy}:
+        out["en"] = np.array(lmp.numpy.extract_compute("en", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)).tolist()
     out["dmp"] = lmp.extract_fix("dmp", 0, 0)
     out["t"] = lmp.extract_fix("spr", 0, 1, 3)
     out["step"] = lmp.extract_global("ntimestep")
@@ -100,8 +106,8 @@ lmp = asphtribo.lammps(cmdargs=["-log", "none", "-nocite"])
 N, M = 30, 30
 
 
-def run(code, cwd, np_=1):
-    p = run_python(SAVE.format() + code, cwd=cwd, timeout=300, np=np_)
+def run(code, cwd, np_=1, energy=False):
+    p = run_python(SAVE.format(energy=energy) + code, cwd=cwd, timeout=300, np=np_)
     assert p.returncode == 0, p.out[-3000:]
 
 
@@ -161,6 +167,60 @@ save("b{np_}.json")
     assert diff["xu"] < 1e-7 and diff["v"] < 1e-5 and diff["rho"] < 1e-6
     assert diff["v"] > 1e-12    # (and it is not equal: the run start re-evaluates)
     assert abs(float(a["t"]) - float(b["t"])) < 1e-12
+
+
+# ---------------------------------------------------------------- written on 2 ranks
+
+# the whole sliding stack: fix asph, the three tribo fixes, both tribo computes
+ENERGY = "compute en all tribo/energy spr con dmp int\n"
+
+
+@pytest.fixture(scope="module")
+def runs2(tmp_path_factory):
+    """W: on 2 ranks, run N, write_restart, run M (the continuation in the writing
+    process); U: on 2 ranks, the uninterrupted run N + M"""
+    d = str(tmp_path_factory.mktemp("restart2"))
+    run(f"""lmp.commands_string('''{SYSTEM}{FIXES}{ENERGY}run {N}
+write_restart w.restart
+run {M}''')
+save("w.json")
+""", d, 2, energy=True)
+    run(f"""lmp.commands_string('''{SYSTEM}{FIXES}{ENERGY}run {N + M}''')
+save("u.json")
+""", d, 2, energy=True)
+    return d, load(d + "/w.json"), load(d + "/u.json")
+
+
+# Catches: state of any part of the stack that a restart file written on several
+# ranks does not carry or carries only from rank 0 (per-atom fields of rank 1's
+# atoms, the spring's sliding time and work, the damping energy, fix asph's heat
+# out), and a reader whose result depends on how many ranks read the file.
+@pytest.mark.parametrize("np_", [1, 4])
+def test_written_on_2_ranks_read_on_1_and_4(runs2, np_):
+    d, w, u = runs2
+    run(f"""lmp.commands_string('''read_restart w.restart
+comm_modify vel yes
+pair_coeff * * zero
+pair_coeff 1*3 1*3 asph 4.5
+pair_coeff 2 2 asph 4.5
+{FIXES}{ENERGY}run {M}''')
+save("r{np_}.json")
+""", d, np_, energy=True)
+    r = load(d + f"/r{np_}.json")
+    assert int(r["step"]) == int(w["step"]) == int(u["step"]) == N + M
+    assert np.abs(w["fri"]).max() > 0 and np.abs(w["en"][:3]).min() > 0
+    worst = {}
+    for k in ("xu", "v", "rho", "esph", "smd_data_9", "smd_stress", "fri", "en", "dmp", "t"):
+        worst[k] = rel(r[k], w[k])
+        assert worst[k] < 1e-10, (k, worst[k])
+    print(f"written on 2 ranks, read on {np_}, vs the writing process' continuation:", worst)
+    # the uninterrupted run: the integrator's error of the second run start only
+    diff = {k: rel(u[k], r[k]) for k in ("xu", "v", "rho", "fri", "en")}
+    print(f"uninterrupted run vs read on {np_} rank(s):", diff)
+    assert diff["xu"] < 1e-7 and diff["v"] < 1e-5 and diff["rho"] < 1e-6
+    assert diff["fri"] < 1e-5 and diff["en"] < 1e-6
+    assert diff["v"] > 1e-12
+    assert abs(float(u["t"]) - float(r["t"])) < 1e-12
 
 
 # ---------------------------------------------------------------- the earlier settings layout
