@@ -3,7 +3,8 @@ double (pair_asph_loop.h). Close to double (float round-off, not more), momentum
 still conserved pair by pair, restart continuation exact, the keyword checked, the
 choice reported. The physics tests of laws run in both precisions themselves (their
 `prec` parameter); bench/precision.py sets them side by side, with the tests that
-compare runs to 1e-10, which differ at float round-off (doc/performance.md)."""
+compare runs to 1e-10, which differ at float round-off (doc/performance.md). Mixed on
+2 ranks, newton on and off, against 1 rank and double: test_mixed_on_2_ranks."""
 
 import os
 
@@ -22,8 +23,8 @@ def workdir(tmp_path_factory):
     return d
 
 
-def trajectory(d, prec, name, steps=20, np_=1):
-    head = script_head(pair=f"pair_style asph shear 100 precision {prec}\npair_coeff 1 1 5.0")
+def trajectory(d, prec, name, steps=20, np_=1, newton="on"):
+    head = script_head(newton, pair=f"pair_style asph shear 100 precision {prec}\npair_coeff 1 1 5.0")
     body = f"lmp.commands_string({head!r})\nset_GS()\nlmp.command('run 0')\n" \
            f"save('start_' + {name!r})\nlmp.command('run {steps}')\nsave({name!r})"
     p = run_python(DRIVER % {"fields": FIELDS, "body": body}, np=np_, cwd=d)
@@ -54,6 +55,33 @@ def test_mixed_conserves_momentum(workdir):
     scale = np.abs(mix["v"]).sum()
     print(f"momentum drift after 50 steps: {np.abs(p1 - p0).max() / scale:.3g} of sum |v|")
     assert np.abs(p1 - p0).max() < 1e-14 * scale
+
+
+# Catches: a mixed loop whose ghost side is wrong on several ranks (the float copy of
+# the cluster blocks not made for ghosts, or made before their G, S, vest arrive), the
+# j side of a pair dropped or doubled with newton off or on, and a reverse
+# communication of L missing in mixed. On 1 and 2 ranks mixed differs from double by
+# float round-off of the pair terms, and from itself by float round-off of another
+# order of the pairs; momentum stays conserved with newton on (each pair once, equal
+# and opposite) and, with newton off, to float round-off of the forces (a pair across
+# ranks is evaluated on both, each side in its own float arithmetic).
+@pytest.mark.parametrize("newton", ["on", "off"])
+def test_mixed_on_2_ranks(workdir, newton):
+    dbl = trajectory(workdir, "double", "double1.json")
+    mix1 = trajectory(workdir, "mixed", "mixed1.json")
+    mix2 = trajectory(workdir, "mixed", f"mixed2_{newton}.json", np_=2, newton=newton)
+    for f, _, _ in FIELDS:
+        change = np.abs(dbl[f] - dbl["start"][f]).max()
+        d1 = np.abs(mix2[f] - mix1[f]).max()
+        dd = np.abs(mix2[f] - dbl[f]).max()
+        print(f"newton {newton} {f}: mixed 2 ranks - mixed 1 rank {d1:.3g}, - double {dd:.3g},"
+              f" change over the run {change:.3g}")
+        assert dd < 1e-5 * change and d1 < 1e-6 * change, f
+    assert abs(mix2["pv"] - dbl["pv"]) < 1e-6 * abs(dbl["pv"])
+    p0, p1 = mix2["start"]["v"].sum(0), mix2["v"].sum(0)    # equal masses
+    drift = np.abs(p1 - p0).max() / np.abs(mix2["v"]).sum()
+    print(f"newton {newton}: momentum drift on 2 ranks in mixed after 20 steps: {drift:.3g}")
+    assert drift < (1e-14 if newton == "on" else 1e-9)
 
 
 # Catches: precision not carried by the restart file (the continued run would be
