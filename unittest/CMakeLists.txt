@@ -57,7 +57,7 @@ foreach(_t ${_pytests})
   get_filename_component(_dir ${_t} DIRECTORY)
   get_filename_component(_group ${_dir} NAME)
   add_test(NAME ${_group}.${_name}
-           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${_t}
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${_t}
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${_group}.${_name} PROPERTIES ENVIRONMENT "${ASPHTRIBO_TEST_ENV}"
                        SKIP_RETURN_CODE 5 TIMEOUT 900)

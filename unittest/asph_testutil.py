@@ -44,6 +44,21 @@ _FLAGS = _cpu_flags()
 ISAS = [i for i, ok in [("avx512", "avx512f" in _FLAGS),
                         ("avx2", "avx2" in _FLAGS and "fma" in _FLAGS),
                         ("baseline", True)] if ok]
+# every vector loop the package has (doc/pair_asph.md), widest first
+ALL_ISAS = ["avx512", "avx2", "baseline"]
+
+
+def isa_params(default_too=True):
+    """The vector loops as pytest parameters, each the CPU lacks skipped with a reason
+    that names it, so that a passing run's summary (pytest -rs, as ctest runs it) says
+    which loops were not tested. default_too=False: without the default loop
+    (ISAS[0]), which the other tests run."""
+    import pytest
+    return [pytest.param(i, marks=pytest.mark.skipif(
+                i not in ISAS, reason=f"vector loop {i} not tested: this CPU lacks it"))
+            for i in ALL_ISAS if default_too or i != ISAS[0]]
+
+
 # the isa keyword's value in the laws' tests (test_conservation, test_pair_reference,
 # test_kinematics): test_every_loop.py runs them again with each narrower loop by
 # setting this for its child pytest (a variable of the tests; pair asph reads none)
@@ -131,12 +146,20 @@ def run_python(code, np=1, cwd=None, timeout=600, env=None):
     return p
 
 
+# what a crash prints (a LAMMPS error prints none of these)
+CRASH_TEXTS = ("Segmentation", "Aborted", "terminate called", "core dumped",
+               "Floating point exception", "Bus error")
+
+
 def expect_error(script, pattern, **kw):
     """Run `script`; assert it fails with a LAMMPS 'ERROR' line matching `pattern`
-    (a regular expression), no crash, non-zero exit. Returns the error line."""
+    (a regular expression), no crash text, exit status 1 (LAMMPS' error exit, also
+    under mpirun). Returns the error line."""
     p = run_lmp(script, **kw)
     assert p.returncode != 0, "expected failure, got success:\n" + p.out[-3000:]
-    assert p.returncode > 0 and p.returncode != 139, "crashed (signal):\n" + p.out[-3000:]
+    assert p.returncode == 1, f"exit status {p.returncode}, not 1:\n" + p.out[-3000:]
+    for text in CRASH_TEXTS:
+        assert text not in p.out, f"crash text {text!r}:\n" + p.out[-3000:]
     lines = [l for l in p.out.splitlines() if "ERROR" in l]
     assert lines, "no ERROR line:\n" + p.out[-3000:]
     assert any(re.search(pattern, l) for l in lines), \

@@ -2,7 +2,8 @@
 and the examples' READMEs leads to a file that exists; every repository path that the
 pages cite, and every file that an example's README names (inputs, data files, logs in
 its commands and in backticks), is in the repository; each tool's --help gives every
-option with a help text; no page refers to files outside the repository."""
+option with a help text; no page refers to files outside the repository; every test a
+page names (`test_NAME`: a test function or a test file) exists."""
 
 import argparse
 import glob
@@ -240,6 +241,34 @@ def test_nothing_refers_to_files_outside_the_repository():
                     if any(w in line for w in OUTSIDE):
                         bad.append("%s:%d: %s" % (rel(p), n, line.strip()[:100]))
     assert not bad, "\n".join(bad)
+
+
+# ------------------------------------------------------------------- cited tests
+
+TESTNAME = re.compile(r"`(test_[A-Za-z0-9_]+)`")
+
+
+def missing_tests(texts, unittest_dir):
+    """the `test_NAME` spans of `texts` that are neither a test function (or class) in
+    a file under unittest_dir nor a test file's name (unittest/GROUP/test_NAME.py)"""
+    defined, files = set(), set()
+    for path in glob.glob(os.path.join(unittest_dir, "**", "test_*.*"), recursive=True):
+        files.add(os.path.splitext(os.path.basename(path))[0])
+        with open(path, errors="replace") as f:
+            defined.update(re.findall(r"^\s*(?:def|class)\s+(test_\w+)", f.read(), re.M))
+    return sorted({n for t in texts for n in TESTNAME.findall(t)} - defined - files)
+
+
+def test_every_test_a_page_cites_exists():
+    texts = [open(p, errors="replace").read() for p in pages()]
+    bad = missing_tests(texts, os.path.join(SRC, "unittest"))
+    assert not bad, "pages cite tests that do not exist: %s" % bad
+
+
+def test_the_test_name_check_finds_a_renamed_test(tmp_path):
+    (tmp_path / "g").mkdir()
+    (tmp_path / "g" / "test_a.py").write_text("def test_here():\n    pass\n")
+    assert missing_tests(["`test_here`, `test_a`, `test_gone`"], str(tmp_path)) == ["test_gone"]
 
 
 # ------------------------------------------------------------------- --help

@@ -16,7 +16,7 @@ import sys
 import numpy as np
 import pytest
 
-from asph_testutil import ISAS, SOURCE, assert_thermo_close, run_smooth_example
+from asph_testutil import SOURCE, assert_thermo_close, isa_params, run_smooth_example
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = SOURCE or os.path.dirname(os.path.dirname(HERE))
@@ -126,7 +126,7 @@ def test_preset_against_the_spring_lag_and_overlap_arithmetic(preset):
     assert fnor0 < got["fnor"]["min"]
 
 
-@pytest.mark.parametrize("isa", ISAS[1:])
+@pytest.mark.parametrize("isa", isa_params(default_too=False))
 def test_preset_reference_log_holds_on_every_loop(preset, isa, tmp_path):
     """The preset's start-up and first 0.015 us of sliding with each narrower vector
     loop the CPU has (-var isa; the default, widest one made the reference log):

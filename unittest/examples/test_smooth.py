@@ -37,7 +37,7 @@ import sys
 import numpy as np
 import pytest
 
-from asph_testutil import (ISAS, PYTHON, SOURCE, assert_thermo_close, clean_env,
+from asph_testutil import (PYTHON, SOURCE, assert_thermo_close, clean_env, isa_params,
                            run_smooth_example)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -184,7 +184,7 @@ def test_thermo_values_match_reference_to_roundoff(run):
 # row of the same step of the default loop's run on this LAMMPS (which matches the
 # reference log, above; measured: AVX2 and baseline reproduce the reference's printed
 # 10 digits).
-@pytest.mark.parametrize("isa", ISAS[1:])
+@pytest.mark.parametrize("isa", isa_params(default_too=False))
 def test_reference_holds_on_every_loop(run, isa, tmp_path):
     log = run_smooth_example(str(tmp_path), ("slide", 0.05, "rsteps", 0, "isa", isa), np=NP,
                              log="log.smooth")

@@ -15,7 +15,7 @@ import sys
 
 import pytest
 
-from asph_testutil import ISAS, clean_env
+from asph_testutil import clean_env, isa_params
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # (a selection, for time: the rest of these files and test_shear_wave.py depend on the
@@ -25,7 +25,7 @@ LAWS = ["test_conservation.py::test_momentum_conserved", "test_pair_reference.py
         "test_kinematics.py::test_jaumann_rigid_rotation"]
 
 
-@pytest.mark.parametrize("isa", ISAS[1:])
+@pytest.mark.parametrize("isa", isa_params(default_too=False))
 def test_laws_on_every_loop(isa):
     p = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"] +
                        [os.path.join(HERE, t) for t in LAWS], cwd=HERE, capture_output=True,

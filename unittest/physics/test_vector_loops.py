@@ -20,7 +20,7 @@ import os
 import numpy as np
 import pytest
 
-from asph_testutil import ISAS, run_python
+from asph_testutil import ISAS, isa_params, run_python
 from test_pair_reference import MASSES, reference
 
 BOX, CUT, N = 3.0, 4.2, 21    # 21 atoms: two full clusters of 8 and one of 5
@@ -125,7 +125,7 @@ def run_child(c, isa, newton, tmp_path, prec="double", ok=True):
 
 
 @pytest.mark.parametrize("prec,newton", [("double", "on"), ("double", "off"), ("mixed", "on")])
-@pytest.mark.parametrize("isa", ISAS)
+@pytest.mark.parametrize("isa", isa_params())
 def test_loop_matches_image_sum(sys_ref, isa, prec, newton, tmp_path):
     c, ref = sys_ref
     # the cutoff reaches beyond the box: self-images and several images of each pair

@@ -10,7 +10,7 @@ The cases already in the style tests (unittest/physics/test_errors.py,
 unittest/tribo/test_errors.py, unittest/shape/*, unittest/foundation/*) are imported
 here and counted, not run again; this file runs only the cases they do not have.
 Each case must end in a LAMMPS ERROR line matching its pattern (the command and the
-value), with a normal non-zero exit: no signal, no 'Segmentation fault',
+value), with exit status 1 (LAMMPS' error exit): no signal, no 'Segmentation fault',
 'Aborted' or 'terminate called'.
 
 Catches: a bad input accepted silently, a crash instead of a message, a message that
@@ -44,8 +44,7 @@ def check_clean_error(p, pattern):
     """a LAMMPS ERROR matching `pattern`, a normal non-zero exit, no crash text"""
     out = p.out
     assert p.returncode != 0, "expected failure, got success:\n" + out[-3000:]
-    assert p.returncode > 0 and p.returncode not in (134, 136, 139), \
-        f"crashed (return code {p.returncode}):\n" + out[-3000:]
+    assert p.returncode == 1, f"exit status {p.returncode}, not 1:\n" + out[-3000:]
     for text in CRASH:
         assert text not in out, f"crash text {text!r}:\n" + out[-3000:]
     lines = [l for l in out.splitlines() if "ERROR" in l and "ORTE_ERROR_LOG" not in l]

@@ -255,7 +255,7 @@ if me == 0:
               open("{name}.imb", "w"))
 save({name + '.json'!r}, thermo=True)
 """
-        p = drive(d, body, 2)
+        drive(d, body, 2)
         runs[name] = load(d, name + ".json") | json.load(open(os.path.join(d, name + ".imb")))
     ref = runs["brick"]
     assert np.abs(ref["f"]).max() > 1.0
