@@ -26,6 +26,13 @@ NATIVE_PLUGIN_CLEAR = LAMMPS_VERSION >= 20220623
 EXCEPTIONS = LAMMPS_VERSION >= 20230208
 
 
+def by_version(v2021, v2025):
+    """LAMMPS' own words for the same error where the two tested versions differ: the
+    one this build's LAMMPS prints (LAMMPS 29 Sep 2021, or 2022 and later as in 4 Feb
+    2025), so that an error case accepts only its own version's message"""
+    return v2021 if LAMMPS_VERSION < 20220623 else v2025
+
+
 def _cpu_flags():
     try:
         with open("/proc/cpuinfo") as f:

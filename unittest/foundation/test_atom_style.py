@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from asph_testutil import block_script, expect_error, new_lammps, run_lmp
+from asph_testutil import block_script, by_version, expect_error, new_lammps, run_lmp
 
 FIELDS = {"rho": 1, "esph": 1, "smd_data_9": 9, "smd_stress": 6, "x0": 3, "v": 3, "x": 3}
 
@@ -219,4 +219,6 @@ def test_truncated_restart_file_is_an_error(tmp_path):
     raw = open(rst, "rb").read()
     cut = str(tmp_path / "cut.restart")
     open(cut, "wb").write(raw[: len(raw) // 2])
-    expect_error(f"read_restart {cut}\n", r"ERROR")
+    expect_error(f"read_restart {cut}\n",
+                 by_version(r"Unexpected end of file while reading file '.*cut\.restart'",
+                            r"Incomplete or corrupted LAMMPS restart file"))

@@ -11,7 +11,7 @@ import re
 
 import pytest
 
-from asph_testutil import expect_error, run_python
+from asph_testutil import by_version, expect_error, run_python
 
 POT = os.path.join(os.environ.get("ASPHTRIBO_SOURCE", ""), "potentials", "SiO2_alpha.asph")
 
@@ -26,8 +26,9 @@ def not_a_number(text, kind="floating point"):
 def not_finite(what, text):
     """a number too large for a double: LAMMPS 2021 reads it as inf (the style's message),
     LAMMPS 2022+ refuses it in utils::numeric"""
-    return (rf"{what} = '{re.escape(text)}' is not a finite number|Floating point number "
-            rf"{re.escape(text)} in input script or data file is (out of range|invalid)")
+    return by_version(rf"{what} = '{re.escape(text)}' is not a finite number",
+                      rf"Floating point number {re.escape(text)} in input script or data file "
+                      rf"is out of range")
 
 
 def base(units="micro", style="asph", ntypes=1, vel=True):

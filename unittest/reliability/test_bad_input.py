@@ -22,7 +22,7 @@ import re
 
 import pytest
 
-from asph_testutil import NATIVE_PLUGIN_CLEAR, run_lmp, run_python
+from asph_testutil import NATIVE_PLUGIN_CLEAR, by_version, run_lmp, run_python
 
 import foundation.test_atom_style as fas
 import foundation.test_loading as fload
@@ -93,16 +93,18 @@ MATRUN = pbase() + "pair_style asph file mat.asph\n"
 # restart files: made once per session from a good one (see restart_bytes)
 # LAMMPS 2022+'s words for a cut restart file
 CUT = r"Incomplete or corrupted LAMMPS restart file"
+# and LAMMPS 2021's
+EOF_2021 = r"Unexpected end of file while reading file '.*bad\.restart'"
 RESTART_CUTS = {
     "restart: truncated to 10 bytes": (lambda r: r[:10], r"Invalid LAMMPS restart file"),
-    "restart: truncated to 100 bytes": (lambda r: r[:100], r"Unexpected end of file|Invalid|" + CUT),
-    "restart: truncated at 1/3": (lambda r: r[:len(r) // 3], r"Unexpected end of file|" + CUT),
-    "restart: truncated at 95%": (lambda r: r[:int(len(r) * 0.95)], r"Unexpected end of file|" + CUT),
+    "restart: truncated to 100 bytes": (lambda r: r[:100], by_version(EOF_2021, CUT)),
+    "restart: truncated at 1/3": (lambda r: r[:len(r) // 3], by_version(EOF_2021, CUT)),
+    "restart: truncated at 95%": (lambda r: r[:int(len(r) * 0.95)], by_version(EOF_2021, CUT)),
     "restart: empty": (lambda r: b"", r"Invalid LAMMPS restart file"),
     "restart: a text file": (lambda r: DATA.encode(), r"Invalid LAMMPS restart file"),
     "restart: bad magic": (lambda r: b"X" + r[1:], r"Invalid LAMMPS restart file"),
     "restart: header corrupted": (lambda r: r[:200] + bytes(b ^ 0x5a for b in r[200:260]) + r[260:],
-                                  r"Invalid flag in header section of restart file|restart"),
+                                  r"Invalid flag in header section of restart file"),
     "restart: random bytes": (lambda r: bytes((i * 7919 + 13) % 256 for i in range(len(r))),
                               r"Invalid LAMMPS restart file"),
 }
@@ -113,15 +115,22 @@ CASES = [
     ("data: missing file", "units micro\natom_style asph\nread_data nosuch.data\n",
      r"Cannot open file nosuch\.data", {}),
     ("data: empty", READ, r"Unexpected end of data file", {"bad.data": ""}),
-    ("data: header only", READ, r"No atoms in data file|No valid atoms found in data file", {"bad.data": "".join(DL[:5])}),
-    ("data: Atoms section cut", READ, r"Incorrect atom format in data file|Unexpected end",
+    ("data: header only", READ, by_version(r"No atoms in data file",
+                                           r"No valid atoms found in data file"),
+     {"bad.data": "".join(DL[:5])}),
+    ("data: Atoms section cut", READ, by_version(r"Incorrect atom format in data file",
+                                                 r"Unexpected end of data file"),
      {"bad.data": "".join(DL[:AI + 3])}),
     ("data: Velocities section cut", READ,
-     r"Invalid atom ID in Velocities section|Unexpected end|Incorrect",
+     by_version(r"Invalid atom ID in Velocities section of data file",
+                r"Unexpected end of data file"),
      {"bad.data": "".join(DL[:VI + 3])}),
-    ("data: more atoms announced", READ, r"Unexpected end of data file|Incorrect|Did not assign",
+    # (2021 reads the Velocities header as the 9th atom's line)
+    ("data: more atoms announced", READ, by_version(r"Incorrect atom format in data file",
+                                                    r"Did not assign all atoms correctly"),
      {"bad.data": DATA.replace("8 atoms", "9 atoms")}),
-    ("data: atom count not a number", READ, r"ERROR", {"bad.data": DATA.replace("8 atoms", "x atoms")}),
+    ("data: atom count not a number", READ, r"Unknown identifier in data file: x atoms",
+     {"bad.data": DATA.replace("8 atoms", "x atoms")}),
     ("data: no Masses header", READ, r"Unknown identifier in data file",
      {"bad.data": DATA.replace("Masses\n", "")}),
     ("data: x = nan", READ, r"Expected floating point parameter instead of 'nan'",
@@ -134,13 +143,16 @@ CASES = [
      {"bad.data": data_line(AI, 3, "nan")}),
     ("data: rho < 0", READ, r"atom 2 has rho = -2 \(must be > 0\)",
      {"bad.data": data_line(AI + 1, 2, "-2")}),
-    ("data: atom type 5", READ, r"Invalid atom type (\d+ )?in Atoms section of data file",
+    ("data: atom type 5", READ, by_version(r"Invalid atom type in Atoms section of data file",
+                                           r"Invalid atom type 5 in Atoms section of data file"),
      {"bad.data": data_line(AI, 1, "5")}),
     ("data: duplicate atom ID", READ, r"Duplicate atom IDs exist",
      {"bad.data": data_line(AI + 7, 0, "1")}),
     ("data: velocity text", READ, r"Expected floating point parameter instead of 'v'",
      {"bad.data": data_line(VI, 2, "v")}),
-    ("data: velocity columns", READ, r"Incorrect velocity format in data file|Velocities",
+    ("data: velocity columns", READ,
+     by_version(r"Incorrect velocity format in data file",
+                r"Incorrect format in Velocities section of data file: 1 0\.1 0\.0 0\.0 7"),
      {"bad.data": data_line(VI, 3, "0.0 7")}),
     # ---- restart files
     ("restart: missing file", "units micro\nread_restart nosuch.restart\n",
@@ -166,7 +178,8 @@ CASES = [
      .replace("0 3 0 3 0 3", "0 3 0 3 -0.5 0.5").replace("boundary s s s", "boundary s s p")
      + SHAPE + PAIR + "run 0", r"pair_style asph is 3-d only", {}),
     ("pair: coeff before style", pbase() + "pair_coeff * * 4.5",
-     r"Pair_coeff command before pair_style is defined|Pair_coeff command without a pair style", {}),
+     by_version(r"Pair_coeff command before pair_style is defined",
+                r"Pair_coeff command without a pair style"), {}),
     ("coeff: cutoff 0", pbase() + "pair_style asph shear 1\npair_coeff 1 1 0",
      r"pair_coeff for pair_style asph: cutoff = '0' must be a number > 0", {}),
     ("coeff: cutoff inf", pbase() + "pair_style asph shear 1\npair_coeff 1 1 inf",
@@ -180,15 +193,19 @@ CASES = [
     ("coeff: extra argument", pbase() + "pair_style asph shear 1\npair_coeff 1 1 3 4",
      r"pair_coeff for pair_style asph: expected 'I J cutoff', got 4", {}),
     ("material: UNITS real", MATRUN,
-     r"pair_style asph material.*requires real units but micro units|units",
+     r"pair_style asph material potential file mat\.asph requires real units but micro "
+     r"units are in use",
      {"mat.asph": MAT_HEADER.replace("micro", "real") + MAT}),
     ("material: empty file", MATRUN, r"pair_style asph: material file mat\.asph has no UNITS: tag",
      {"mat.asph": ""}),
     ("material: shear inf", MATRUN,
-     r"pair_style asph: material file mat\.asph: shear = 'inf' is not a (finite )?number",
+     # (the two versions' number parsers take 'inf' and '1e400' differently)
+     r"pair_style asph: material file mat\.asph: shear = 'inf' is not a "
+     + by_version("number", "finite number"),
      {"mat.asph": MAT_HEADER + MAT.replace("shear 4.691e7", "shear inf")}),
     ("material: shear 1e400", MATRUN,
-     r"pair_style asph: material file mat\.asph: shear = '1e400' is not a (finite )?number",
+     r"pair_style asph: material file mat\.asph: shear = '1e400' is not a "
+     + by_version("finite number", "number"),
      {"mat.asph": MAT_HEADER + MAT.replace("shear 4.691e7", "shear 1e400")}),
     ("material: shear < 0", MATRUN,
      r"pair_style asph: material file mat\.asph: shear = '-1' must be >= 0",
@@ -196,7 +213,7 @@ CASES = [
     ("material: lacks h_cr", MATRUN, r"pair_style asph: material file mat\.asph lacks the entry h_cr",
      {"mat.asph": MAT_HEADER + MAT.replace("h_cr 1.4\n", "")}),
     ("material: a directory", pbase() + "pair_style asph file .",
-     r"pair_style asph: (cannot open )?material file \.", {}),
+     r"pair_style asph: material file \. has no UNITS: tag in its first line", {}),
     # ---- fix asph
     ("fix asph: faults value", FIX + "fix int all asph faults maybe",
      r"fix asph: faults = 'maybe' must be error or warn", {}),
@@ -394,13 +411,19 @@ def test_count(capsys):
     number that doc/guarantees.md states"""
     new = len(CASES) + len(RESTART_CUTS) + len(PY_CASES)
     total = sum(EXISTING.values()) + new
+    # not errors from LAMMPS 2022 on, and skipped there: this file's and the plugin
+    # shim's (foundation/test_loading.py skips its whole test: lmp_asph has PLUGIN)
+    skipped_2022 = len(NOT_ERRORS_2022) + EXISTING["foundation/test_loading.py (plugin shim)"]
     with capsys.disabled():
         print()
         for k, n in EXISTING.items():
             print(f"  {k}: {n}")
         print(f"  reliability/test_bad_input.py: {new}")
-        print(f"bad-input cases: {total}")
+        print(f"bad-input cases: {total}; skipped from LAMMPS 2022 on: {skipped_2022}"
+              + (" (this LAMMPS)" if NATIVE_PLUGIN_CLEAR else ""))
     assert len({c[0] for c in CASES}) == len(CASES)
     assert total == TOTAL, f"{total} bad-input cases: update TOTAL and doc/guarantees.md"
     doc = open(os.path.join(os.environ.get("ASPHTRIBO_SOURCE", ""), "doc", "guarantees.md")).read()
     assert re.search(rf"\b{TOTAL} cases\b", doc), f"doc/guarantees.md does not say {TOTAL} cases"
+    assert re.search(rf"\b{skipped_2022} of them are not errors in LAMMPS 2022", doc), \
+        f"doc/guarantees.md does not say that {skipped_2022} cases are skipped from 2022 on"

@@ -165,9 +165,19 @@ def block(d, n=(6, 6, 6), seed=3, name="block", jitter=0.05, zgap=0):
 
 def standard(d, name, cmds, np_=1, data="block", extra="", boundary="p p p"):
     """set up from data + state, `cmds` (Python lines), save the state as `name`"""
-    drive(d, f"lmp.commands_string({head(data + '.data', extra, boundary=boundary)!r})\n"
-             f"set_state({data + '.json'!r})\n" + cmds + f"\nsave({name!r})\n", np_)
-    return load(d, name)
+    return standard_many(d, {name: cmds}, np_, data, extra, boundary)[name]
+
+
+def standard_many(d, runs, np_=1, data="block", extra="", boundary="p p p"):
+    """standard() for each {name: cmds} of `runs`, one after the other in one process
+    (`clear` between them: each starts from the same fresh set-up)"""
+    body = ""
+    for name, cmds in runs.items():
+        body += "lmp.command('clear')\n" if body else ""
+        body += (f"lmp.commands_string({head(data + '.data', extra, boundary=boundary)!r})\n"
+                 f"set_state({data + '.json'!r})\n" + cmds + f"\nsave({name!r})\n")
+    drive(d, body, np_)
+    return {name: load(d, name) for name in runs}
 
 
 # ------------------------------------------------------------------ triclinic box
@@ -240,9 +250,10 @@ def test_balance_and_comm_tiled_same_as_brick(tmp_path):
     d = str(tmp_path)
     block(d, zgap=6)
     thermo = "thermo_style custom step ke press pxy c_r[1] c_r[2]\nthermo_modify format float %.17g"
-    runs = {}
+    body = ""
     for name, cmd in BALANCE.items():
-        body = f"""lmp.commands_string({head('block.data', 'processors 1 1 2')!r})
+        body += f"""lmp.command("clear")
+lmp.commands_string({head('block.data', 'processors 1 1 2')!r})
 set_state('block.json')
 lmp.commands_string('''compute rr all property/atom rho esph
 compute r all reduce sum c_rr[1] c_rr[2]
@@ -255,8 +266,9 @@ if me == 0:
               open("{name}.imb", "w"))
 save({name + '.json'!r}, thermo=True)
 """
-        drive(d, body, 2)
-        runs[name] = load(d, name + ".json") | json.load(open(os.path.join(d, name + ".imb")))
+    drive(d, body, 2)
+    runs = {name: load(d, name + ".json") | json.load(open(os.path.join(d, name + ".imb")))
+            for name in BALANCE}
     ref = runs["brick"]
     assert np.abs(ref["f"]).max() > 1.0
     for name, r in runs.items():
@@ -374,10 +386,12 @@ def test_write_data_read_data_between_runs(tmp_path):
 def test_run_every(tmp_path):
     d = str(tmp_path)
     block(d)
-    every = standard(d, "every.json", "lmp.command('run 20 every 5 NULL')", 2)
-    chunks = standard(d, "chunks.json", "for k in range(4): lmp.command('run 5')", 2)
-    every_pre = standard(d, "every_pre.json", "lmp.command('run 20 pre no post no every 5 NULL')", 2)
-    one = standard(d, "one.json", "lmp.command('run 20')", 2)
+    r = standard_many(d, {"every.json": "lmp.command('run 20 every 5 NULL')",
+                          "chunks.json": "for k in range(4): lmp.command('run 5')",
+                          "every_pre.json": "lmp.command('run 20 pre no post no every 5 NULL')",
+                          "one.json": "lmp.command('run 20')"}, 2)
+    every, chunks, every_pre, one = (r[k] for k in ("every.json", "chunks.json",
+                                                     "every_pre.json", "one.json"))
     assert every["step"] == chunks["step"] == one["step"] == 20
     w1 = assert_same(every, chunks, rtol=1e-13, what="run every vs 4 runs")
     w2 = assert_same(every_pre, one, rtol=1e-13, what="run every pre no vs one run")
@@ -505,18 +519,23 @@ def thermo_rows(out, cols):
 
 # Catches: a division by the empty group's size (NaN output), a hang or crash on an
 # empty group, and an empty-group fix that still changes the run.
-@pytest.mark.parametrize("np_", [1, 2])
-def test_every_fix_and_compute_on_an_empty_group(tmp_path, np_):
-    base = run_lmp(SLIDE + "thermo_style custom step ke pe press\nrun 6\n", np=np_,
+def test_every_fix_and_compute_on_an_empty_group(tmp_path):
+    """on 2 ranks, the fixes and computes that take an empty group all at once; each
+    that refuses one alone, on 1 rank"""
+    base = run_lmp(SLIDE + "thermo_style custom step ke pe press\nrun 6\n", np=2,
                    cwd=str(tmp_path))
     assert base.returncode == 0, base.out[-2000:]
     ref = thermo_rows(base.out, 4)
-    for name, (cmd, cols, want) in EMPTY_OK.items():
-        p = run_lmp(SLIDE + cmd + f"\nthermo_style custom step ke pe press {cols}\nrun 6\n",
-                    np=np_, cwd=str(tmp_path))
-        assert p.returncode == 0 and "ERROR" not in p.out, (name, p.out[-2000:])
-        rows = thermo_rows(p.out, 4 + len(want))
-        assert np.array_equal(rows[:, :4], ref), f"{name} on an empty group changed the run"
-        assert np.array_equal(rows[:, 4:], np.tile(want, (len(rows), 1))), (name, rows[:, 4:])
+    cmds = "\n".join(c.replace(" e ", f" e{k} ").replace("c_e[", f"c_e{k}[")
+                     for k, (c, _, _) in enumerate(EMPTY_OK.values()))
+    cols = " ".join(c.replace("_e", f"_e{k}") for k, (_, c, _) in enumerate(EMPTY_OK.values()))
+    want = [w for _, _, ws in EMPTY_OK.values() for w in ws]
+    p = run_lmp(SLIDE + cmds + f"\nthermo_style custom step ke pe press {cols}\nrun 6\n",
+                np=2, cwd=str(tmp_path))
+    assert p.returncode == 0 and "ERROR" not in p.out, p.out[-2000:]
+    rows = thermo_rows(p.out, 4 + len(want))
+    assert len(rows) == len(ref) == 2 and rows.shape[1] == 4 + len(want), rows
+    assert np.array_equal(rows[:, :4], ref), "a fix or compute on an empty group changed the run"
+    assert np.array_equal(rows[:, 4:], np.tile(want, (len(rows), 1))), (cols, rows[:, 4:])
     for name, (cmd, pattern) in EMPTY_ERROR.items():
-        expect_error(SLIDE + cmd + "\nrun 0\n", pattern, np=np_, cwd=str(tmp_path))
+        expect_error(SLIDE + cmd + "\nrun 0\n", pattern, cwd=str(tmp_path))

@@ -11,7 +11,7 @@ import re
 
 import pytest
 
-from asph_testutil import expect_error
+from asph_testutil import by_version, expect_error
 
 
 def not_a_number(text, style):
@@ -24,8 +24,9 @@ def not_a_number(text, style):
 def not_finite(what, text, style):
     """a number too large for a double: LAMMPS 2021 reads it as inf (the fix's message),
     LAMMPS 2022+ refuses it in utils::numeric"""
-    return (rf"fix {style}: {what} = '{re.escape(text)}' is not a finite number|Floating point "
-            rf"number {re.escape(text)} in input script or data file is (out of range|invalid)")
+    return by_version(rf"fix {style}: {what} = '{re.escape(text)}' is not a finite number",
+                      rf"Floating point number {re.escape(text)} in input script or data file "
+                      rf"is out of range")
 
 
 def base(style="asph"):
