@@ -372,7 +372,9 @@ def test_write_data_read_data_between_runs(tmp_path):
                         "fix asphS NULL asphS")
     drive(d, f"lmp.commands_string({hd!r})\n"
              + ("" if carriers else "set_state('changed.json')\n")
-             + "save('read.json')\nlmp.command('run 5')\nsave('read_after.json')\n", 2)
+             # (run 0: the carriers fill G and S at LAMMPS' init; a run start like run 5's)
+             + "lmp.command('run 0')\nsave('read.json')\nlmp.command('run 5')\n"
+             "save('read_after.json')\n", 2)
     read, ref = load(d, "read.json"), load(d, "read_after.json")
     # the round trip: every field exact
     for f in ("x", "v", "rho", "esph", "smd_data_9", "smd_stress"):
