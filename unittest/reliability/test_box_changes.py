@@ -249,7 +249,12 @@ def test_balance_and_comm_tiled_same_as_brick(tmp_path):
     balancers did move the cut (the imbalance factor falls from 2 to near 1)."""
     d = str(tmp_path)
     block(d, zgap=6)
-    thermo = "thermo_style custom step ke press pxy c_r[1] c_r[2]\nthermo_modify format float %.17g"
+    # (re-neighbouring every step: fix balance balances then, and atoms move between the
+    # ranks in the middle of a step, with fix asph's rates of the step's first half)
+    # and the block drifts up by 0.5 um in the run, so that its atoms cross the cuts
+    thermo = ("thermo_style custom step ke press pxy c_r[1] c_r[2]\n"
+              "thermo_modify format float %.17g\nneigh_modify every 1 delay 0 check no\n"
+              "velocity all set NULL NULL 5.0 sum yes")
     body = ""
     for name, cmd in BALANCE.items():
         body += f"""lmp.command("clear")
