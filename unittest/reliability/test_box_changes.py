@@ -87,29 +87,28 @@ def rel(a, b):
     return float(np.abs(a - b).max() / max(np.abs(b).max(), 1e-300))
 
 
-def assert_same(a, b, rtol=RTOL, what="", forces=True):
+def assert_same(a, b, rtol=RTOL, what=""):
+    """every field and the forces, by atom ID; returns the largest relative differences"""
     assert np.array_equal(a["id"], b["id"]), what
     worst = {}
-    for f, _ in FIELDS + ([("f", 3)] if forces else []):
+    for f, _ in FIELDS + [("f", 3)]:
         worst[f] = rel(a[f], b[f])
         assert worst[f] < rtol, f"{what}: {f} differs by {worst[f]:.3g} (relative)"
     return worst
 
 
-def write_data(path, pos, box, vel, rng=None, types=None):
-    """an asph data file: positions (N, 3), box (lo, hi, xy, xz, yz), velocities"""
+def write_data(path, pos, box, vel):
+    """an asph data file of one atom type: positions (N, 3), box (lo, hi, xy, xz, yz),
+    velocities; rho and u are set afterwards (set_state)"""
     lo, hi, xy, xz, yz = box
     N = len(pos)
-    ntypes = 1 if types is None else int(max(types))
-    lines = ["ASPH-TRIBO box-change test", "", f"{N} atoms", f"{ntypes} atom types", ""]
+    lines = ["ASPH-TRIBO box-change test", "", f"{N} atoms", "1 atom types", ""]
     lines += [f"{lo[k]!r} {hi[k]!r} {a}lo {a}hi" for k, a in enumerate("xyz")]
     if xy or xz or yz:
         lines.append(f"{xy!r} {xz!r} {yz!r} xy xz yz")
-    lines += ["", "Masses", ""] + [f"{t} 1.061" for t in range(1, ntypes + 1)]
-    lines += ["", "Atoms # asph", ""]
+    lines += ["", "Masses", "", "1 1.061", "", "Atoms # asph", ""]
     for i in range(N):
-        t = 1 if types is None else int(types[i])
-        lines.append(f"{i + 1} {t} 1.061 1.0 " + " ".join(repr(float(v)) for v in pos[i])
+        lines.append(f"{i + 1} 1 1.061 1.0 " + " ".join(repr(float(v)) for v in pos[i])
                      + " " + " ".join(repr(float(v)) for v in pos[i]))
     lines += ["", "Velocities", ""]
     lines += [f"{i + 1} " + " ".join(repr(float(v)) for v in vel[i]) for i in range(N)]
@@ -151,8 +150,9 @@ thermo_modify format float %.17g
 
 
 def block(d, n=(6, 6, 6), seed=3, name="block", jitter=0.05, zgap=0):
-    """a jittered simple-cubic periodic block (spacing 1) of n sites, zgap empty
-    layers above it (boundary p p f): block.data and block.json (its state)"""
+    """a jittered simple-cubic periodic block (spacing 1) of n sites with zgap empty
+    layers above it (a gap wider than the cutoff: the z images do not touch):
+    block.data and block.json (its state)"""
     rng = np.random.default_rng(seed)
     pts = np.array([(i, j, k) for k in range(n[2]) for j in range(n[1]) for i in range(n[0])],
                    dtype=float) + 0.5 + rng.uniform(-jitter, jitter, (n[0] * n[1] * n[2], 3))
@@ -243,10 +243,10 @@ BALANCE = {
 # run, and a claim (examples/common/README.md) that fix balance changes results at
 # round-off only.
 def test_balance_and_comm_tiled_same_as_brick(tmp_path):
-    """A 6 x 6 x 6 block in the lower half of a p p f box 6 x 6 x 12, on 2 ranks
-    (split in z: at the start one rank has no atoms): each way of balancing gives the
-    brick decomposition's state and thermo after 20 steps, to round-off, and the
-    balancers did move the cut (the imbalance factor falls from 2 to near 1)."""
+    """A 6 x 6 x 6 block in the lower half of a periodic box 6 x 6 x 12, on 2 ranks
+    (split in z at 6: at the start rank 1 has no atoms): each way of balancing gives
+    the brick decomposition's state and thermo after 20 steps, to round-off, and fix
+    balance did move the cut (its imbalance factor ends near 1, from 2)."""
     d = str(tmp_path)
     block(d, zgap=6)
     # (re-neighbouring every step: fix balance balances then, and atoms move between the
@@ -292,29 +292,23 @@ save({name + '.json'!r}, thermo=True)
 
 # ------------------------------------------------------------------ changes between runs
 
-def fresh_from(d, state, out, np_=1, steps=5, data=None, extra_head="", cmds=""):
+def fresh_from(d, state, out, np_=1, steps=5):
     """a new process set up from a saved state (its box, positions, v, rho, u, G, S):
-    then `steps` steps, saved as `out`"""
+    then `steps` steps, saved as `out` (by the saved state's atom IDs)"""
     s = json.load(open(os.path.join(d, state)))
-    if data is None:
-        n = len(s["id"])
-        pos = np.array(s["x"]).reshape(-1, 3)
-        lo, hi, xy, yz, xz = s["box"]
-        write_data(os.path.join(d, "fresh.data"), pos, (lo, hi, xy, xz, yz),
-                   np.array(s["v"]).reshape(-1, 3))
-        # (the data file numbers atoms 1..n in the saved order: keep the saved IDs)
-        json.dump({**s, "id": list(range(1, n + 1))}, open(os.path.join(d, "fresh.json"), "w"))
-        setup = "set_state('fresh.json')\n"
-    else:
-        setup = cmds
-    drive(d, f"lmp.commands_string({head(data or 'fresh.data', extra_head)!r})\n{setup}"
+    n = len(s["id"])
+    pos = np.array(s["x"]).reshape(-1, 3)
+    lo, hi, xy, yz, xz = s["box"]
+    write_data(os.path.join(d, "fresh.data"), pos, (lo, hi, xy, xz, yz),
+               np.array(s["v"]).reshape(-1, 3))
+    # (the data file numbers the atoms 1..n in the saved order)
+    json.dump({**s, "id": list(range(1, n + 1))}, open(os.path.join(d, "fresh.json"), "w"))
+    drive(d, f"lmp.commands_string({head('fresh.data')!r})\nset_state('fresh.json')\n"
              f"lmp.command('run {steps}')\nsave({out!r})\n", np_)
     r = load(d, out)
-    if data is None:
-        r["id"] = np.array(s["id"])[r["id"] - 1]
-        order = r["id"].argsort()
-        r = {k: (v[order] if isinstance(v, np.ndarray) else v) for k, v in r.items()}
-    return r
+    r["id"] = np.array(s["id"])[r["id"] - 1]
+    order = r["id"].argsort()
+    return {k: (v[order] if isinstance(v, np.ndarray) else v) for k, v in r.items()}
 
 
 def changed_then_run(d, change, np_=2, steps=5):
