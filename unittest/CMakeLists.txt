@@ -48,6 +48,7 @@ set(ASPHTRIBO_TEST_ENV
   "ASPHTRIBO_PLUGIN=$<TARGET_FILE:asphtriboplugin>"
   "ASPHTRIBO_PLUGIN_HOST_LMP=${PLUGIN_HOST_LMP}"
   "ASPHTRIBO_MPIEXEC=${MPIEXEC_EXECUTABLE}"
+  "ASPHTRIBO_PYTHON=${Python3_EXECUTABLE}"
   "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
   "OMPI_MCA_rmaps_base_oversubscribe=1" "OMP_NUM_THREADS=1")
 
@@ -57,8 +58,13 @@ foreach(_t ${_pytests})
   get_filename_component(_dir ${_t} DIRECTORY)
   get_filename_component(_group ${_dir} NAME)
   add_test(NAME ${_group}.${_name}
-           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${_t}
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${_t}
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${_group}.${_name} PROPERTIES ENVIRONMENT "${ASPHTRIBO_TEST_ENV}"
                        SKIP_RETURN_CODE 5 TIMEOUT 900)
 endforeach()
+
+# installs a .deb system-wide (root only; skipped otherwise): no other test beside it
+if(TEST foundation.test_debian_package)
+  set_tests_properties(foundation.test_debian_package PROPERTIES RUN_SERIAL TRUE)
+endif()
