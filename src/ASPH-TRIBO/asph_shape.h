@@ -8,6 +8,12 @@
    the (3,1) element of T), and optionally the initial rho, u and x0.
 ------------------------------------------------------------------------- */
 
+#ifdef COMMAND_CLASS
+// clang-format off
+CommandStyle(asph_shape,ASPHShape);
+// clang-format on
+#else
+
 #ifndef LMP_ASPH_SHAPE_H
 #define LMP_ASPH_SHAPE_H
 
@@ -26,4 +32,5 @@ class ASPHShape : public Command {
 
 }    // namespace LAMMPS_NS
 
+#endif
 #endif

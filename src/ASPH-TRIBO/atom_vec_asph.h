@@ -16,6 +16,12 @@
    whose vectors have the names below, filled from G and S when write_data packs
    the atoms, and copied into G and S at the next init() after read_data. */
 
+#ifdef ATOM_CLASS
+// clang-format off
+AtomStyle(asph,AtomVecASPH);
+// clang-format on
+#else
+
 #ifndef LMP_ATOM_VEC_ASPH_H
 #define LMP_ATOM_VEC_ASPH_H
 
@@ -63,4 +69,5 @@ class AtomVecASPH : public AtomVec {
 
 }    // namespace LAMMPS_NS
 
+#endif
 #endif

@@ -15,6 +15,12 @@
    Atoms outside the group get zeros (quaternion 0 0 0 0).
 ------------------------------------------------------------------------- */
 
+#ifdef COMPUTE_CLASS
+// clang-format off
+ComputeStyle(asph/atom,ComputeASPHAtom);
+// clang-format on
+#else
+
 #ifndef LMP_COMPUTE_ASPH_ATOM_H
 #define LMP_COMPUTE_ASPH_ATOM_H
 
@@ -43,4 +49,5 @@ class ComputeASPHAtom : public Compute {
 
 }    // namespace LAMMPS_NS
 
+#endif
 #endif
