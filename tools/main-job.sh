@@ -35,7 +35,7 @@ out=${1:-$build/main-job}
 
 # --- 1. Debian packages (the same list as tools/install-and-test.sh) ---------------
 pkgs="lammps liblammps-dev python3-lammps libopenmpi-dev openmpi-bin libeigen3-dev
-      libgtest-dev cmake g++ make python3-numpy python3-pytest python3-matplotlib"
+      libgtest-dev cmake g++ make python3-numpy python3-pytest python3-matplotlib xz-utils"
 missing=$(for p in $pkgs; do dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q "ok installed" || echo "$p"; done)
 if [ -n "$missing" ]; then
   echo "main-job: installing" $missing
