@@ -24,6 +24,18 @@ LAMMPS_PYTHON_DIR = os.environ.get("ASPHTRIBO_LAMMPS_PYTHON_DIR", "")
 NATIVE_PLUGIN_CLEAR = LAMMPS_VERSION >= 20220623
 # C++ exceptions always on (8 Feb 2023+): a LAMMPS error raises in Python, not exit
 EXCEPTIONS = LAMMPS_VERSION >= 20230208
+# ASPHTRIBO_IN_LAMMPS=1: ASPHTRIBO_LMP_ASPH is LAMMPS' own lmp with the package built
+# in (tools/install-into-lammps.sh, doc/in-lammps.md), which has no asphtribo Python
+# module and no plugin; the tests that need them skip (new_lammps, run_python, IN_LAMMPS)
+IN_LAMMPS = os.environ.get("ASPHTRIBO_IN_LAMMPS", "") == "1"
+IN_LAMMPS_SKIP = "needs the asphtribo Python module or the plugin, which LAMMPS with the " \
+                 "package built in does not have"
+
+
+def skip_in_lammps():
+    if IN_LAMMPS:
+        import pytest
+        pytest.skip(IN_LAMMPS_SKIP)
 
 
 def _cpu_flags():
@@ -119,6 +131,7 @@ def run_lmp(script, np=1, exe=None, args=(), cwd=None, timeout=600, env=None):
 def run_python(code, np=1, cwd=None, timeout=600, env=None):
     """Run Python code (text) with Debian's python3, optionally under mpirun, with `env`
     added to the environment."""
+    skip_in_lammps()
     cwd = cwd or tempfile.mkdtemp(prefix="asph-")
     path = os.path.join(cwd, "script.py")
     with open(path, "w") as f:
@@ -146,6 +159,7 @@ def expect_error(script, pattern, **kw):
 
 def new_lammps(*extra):
     """A lammps.lammps() instance with ASPH-TRIBO registered, quiet."""
+    skip_in_lammps()
     import asphtribo
     return asphtribo.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite", *extra])
 
@@ -183,18 +197,19 @@ mass 1 {mass}
 
 
 def run_smooth_example(workdir, args=(), np=1, inp="in.smooth", log="log.run", timeout=850,
-                       env=None):
+                       env=None, exe=None):
     """Run examples/smooth's input (or another, e.g. ../common/in.resume) in `workdir`
     with copies of its data files, the shared inputs of examples/common and the
     material file; `args` are NAME VALUE pairs for -var (e.g. isa avx2), `env` is added
-    to the environment. Returns the log's path; asserts the run succeeded."""
+    to the environment, `exe` runs instead of lmp_asph. Returns the log's path; asserts
+    the run succeeded."""
     import shutil
     src = SOURCE or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     ex = os.path.join(src, "examples")
     os.makedirs(workdir, exist_ok=True)
     for f in ("smooth-small.data", "smooth-small.groups", "in.smooth"):
         shutil.copy(os.path.join(ex, "smooth", f), workdir)
-    cmd = mpi_prefix(np) + [LMP_ASPH, "-in", inp, "-var", "common", os.path.join(ex, "common"),
+    cmd = mpi_prefix(np) + [exe or LMP_ASPH, "-in", inp, "-var", "common", os.path.join(ex, "common"),
                             "-var", "pot", os.path.join(src, "potentials", "SiO2_alpha.asph"),
                             "-log", log, "-screen", "none"]
     for k, v in zip(args[::2], args[1::2]):
