@@ -3,8 +3,10 @@
    LAMMPS' own search (utils::get_potential_file_path) takes the name as given,
    then $LAMMPS_POTENTIALS; Debian's build replaces the variable by the fixed
    /usr/share/lammps/potentials. So the package adds its own places, in order:
-   $ASPHTRIBO_POTENTIALS, the installed share/asphtribo/potentials, and the
-   source tree's potentials/ (for runs from the build tree). */
+   $ASPHTRIBO_POTENTIALS, then the two folders the build names: the installed
+   share/asphtribo/potentials and this source tree's potentials/ (for runs from the
+   build tree); built into LAMMPS (cmake/in-lammps/ASPH-TRIBO.cmake), LAMMPS'
+   installed share/lammps/potentials and its source tree's potentials/. */
 
 #ifndef ASPHTRIBO_FILES_H
 #define ASPHTRIBO_FILES_H
