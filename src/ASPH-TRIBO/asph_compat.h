@@ -1,7 +1,8 @@
 /* -*- c++ -*- ----------------------------------------------------------
    ASPH-TRIBO: the LAMMPS calls whose names or signatures changed between
    LAMMPS versions, in one place. ASPHTRIBO_LAMMPS_VERSION is LAMMPS' own
-   version (version.h) as YYYYMMDD, set by the build (cmake/LAMMPSSource.cmake).
+   version (version.h) as YYYYMMDD, set by the build (cmake/LAMMPSSource.cmake;
+   built into LAMMPS, cmake/in-lammps/ASPH-TRIBO.cmake).
    Built and tested: 29 Sep 2021 (Debian 12) and 4 Feb 2025 (Debian 13).
    The API changes that matter here came in 2022 feature releases (comm and
    neighbour requests 24 Mar 2022, the AtomVec field lists in the same year); the
