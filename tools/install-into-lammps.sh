@@ -9,7 +9,8 @@
 # material files into LAMMPS_TOP/potentials, and adds ASPH-TRIBO to two package
 # lists of LAMMPS_TOP/cmake/CMakeLists.txt (STANDARD_PACKAGES, which makes the
 # PKG_ASPH-TRIBO option, and the first PKG_WITH_INCL list, which reads the CMake
-# file). Running it again updates the copied files and changes nothing else.
+# file). Running it again copies the files anew (with their times, so that an
+# unchanged package is not compiled again) and changes nothing else.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 if [ $# -ne 1 ]; then
@@ -37,10 +38,10 @@ fi
 # the package's files: only what is in src/ASPH-TRIBO now
 rm -rf "$top/src/ASPH-TRIBO"
 mkdir -p "$top/src/ASPH-TRIBO"
-cp "$here"/src/ASPH-TRIBO/*.cpp "$here"/src/ASPH-TRIBO/*.h "$top/src/ASPH-TRIBO/"
-cp "$here/cmake/in-lammps/ASPH-TRIBO.cmake" "$top/cmake/Modules/Packages/ASPH-TRIBO.cmake"
+cp -p "$here"/src/ASPH-TRIBO/*.cpp "$here"/src/ASPH-TRIBO/*.h "$top/src/ASPH-TRIBO/"
+cp -p "$here/cmake/in-lammps/ASPH-TRIBO.cmake" "$top/cmake/Modules/Packages/ASPH-TRIBO.cmake"
 mkdir -p "$top/potentials"
-for f in "$here"/potentials/*.asph; do cp "$f" "$top/potentials/"; done
+for f in "$here"/potentials/*.asph; do cp -p "$f" "$top/potentials/"; done
 
 # the two lists, each edited once
 if ! grep -q '^  ASPH-TRIBO$' "$cml"; then
