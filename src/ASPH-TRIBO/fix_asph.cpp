@@ -244,6 +244,13 @@ void FixASPH::init()
 void FixASPH::start_timestep()
 {
   if (!adaptive || update->whichflag != 1) return;    // a run, not minimize or write_data
+  // two fixes that each set the step every step: the one whose end_of_step comes last wins
+  for (int m = 0; m < modify->nfix; m++)
+    if (utils::strmatch(modify->fix[m]->style, "^dt/reset"))
+      error->all(FLERR,
+                 "fix asph {}: cfl sets the time step every step, and fix {} ({}) sets it too; "
+                 "use one of them",
+                 id, modify->fix[m]->id, modify->fix[m]->style);
   find_pairs();
   double dt = cfl_estimate(false);
   if (dtmax > 0.0) dt = std::fmin(dt, dtmax);

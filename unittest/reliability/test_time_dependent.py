@@ -246,3 +246,40 @@ def test_changing_step_followed(tmp_path, style):
         assert abs(rows[k, 2] - want) < 1e-9 * want, (style, k + 1, rows[k, 2], want)
     if "volume" in style:
         assert np.allclose(rows[:, 2] * rows[:, 3] * rows[:, 4], 512.0, rtol=1e-12, atol=0)
+
+
+def test_changing_step_variable(tmp_path):
+    """fix deform x variable with a variable of the elapsed time (thermo keyword time,
+    the sum of the steps taken) follows a step that changes in the run: Lx = L0 + 0.3 t
+    at every step"""
+    path = tmp_path / "path.txt"
+    lmp = new_lammps()
+    try:
+        lmp.commands_string(block(thermal=True) + """variable dl equal 0.3*time
+variable rl equal 0.3
+fix d all deform 1 x variable v_dl v_rl remap x
+fix int all asph cfl 0.3""")
+        # after fix int: dt is the step the next step takes
+        lmp.command(f'fix pr all print 1 "$(step) $(time:%.17g) $(lx:%.17g) $(dt:%.17g)" '
+                    f'file {path} screen no')
+        L0 = lmp.extract_box()[1][0] - lmp.extract_box()[0][0]
+        lmp.command(f"run {N1}")
+    finally:
+        lmp.close()
+    rows = np.loadtxt(path, comments="#")[1:]    # the first row: the run's start
+    assert len(rows) == N1 and rows[-1, 0] == N1
+    assert len(set(rows[:, 3])) > 5, "the CFL step did not change: the case tests nothing"
+    # time is the sum of the steps taken
+    assert np.allclose(rows[1:, 1], rows[0, 1] + np.cumsum(rows[:-1, 3]), rtol=1e-13, atol=0)
+    err = np.abs(rows[:, 2] - (L0 + 0.3 * rows[:, 1])).max()
+    # with elapsed*dt in the variable (the steps times the current step) instead: 1.3e-5
+    assert err < 1e-12, err
+
+
+def test_dt_reset_refused():
+    """fix dt/reset and fix asph cfl both set the step every step: refused at the run start"""
+    line = expect_error(block() + "fix dtr all dt/reset 1 NULL 0.02 0.05 units box\n"
+                        "fix int all asph cfl 0.3\nrun 1\n",
+                        r"fix asph int: cfl sets the time step every step, and fix dtr "
+                        r"\(dt/reset\) sets it too; use one of them")
+    assert "ERROR" in line
