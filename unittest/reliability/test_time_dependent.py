@@ -8,8 +8,10 @@ constant by dtmax is the case of every path below (dt = dtmax from the first ste
 
 A step that changes in the run is refused, with an error naming the fix, where LAMMPS
 cannot follow it: fix move, fix deform with a rate (vel, erate, trate, wiggle), fix
-deform remap v. fix deform final/delta/scale/volume/variable with remap x follow the
-changing step (their path is laid out over the steps of the run).
+deform remap v. fix deform final/delta/scale/volume with remap x follow the changing
+step (their path is laid out over the steps of the run), and fix deform variable with
+the variables of `time`. fix dt/reset beside fix asph cfl (two fixes setting the step)
+is refused at the run start.
 
 Catches: the box path taken with LAMMPS' default time step (units micro: 2 us) while
 the run steps with the CFL step (Lx 8.85 -> 894 um in 100 steps), remap v with a box
