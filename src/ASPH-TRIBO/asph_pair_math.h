@@ -18,13 +18,6 @@ namespace pairmath {
   using math::Mat3;
   using math::Vec3;
 
-  // eigenvalues of the symmetric part, ascending
-  inline Vec3 sym_eigenvalues(const Mat3 &G)
-  {
-    Eigen::SelfAdjointEigenSolver<Mat3> es(math::symmetrize(G), Eigen::EigenvaluesOnly);
-    return es.eigenvalues();
-  }
-
   // Sylvester's criterion on a symmetric 3x3 stored row-major: all leading
   // principal minors > 0. Cheaper than an eigen solve, for the per-step check.
   inline bool is_spd9(const double *g)
@@ -67,12 +60,6 @@ namespace pairmath {
   inline double signal_speed(double c, double mu_s, double rho)
   {
     return std::sqrt(c * c + (4.0 / 3.0) * mu_s / rho);
-  }
-
-  // shortest kernel axis h_min = 1/lambda_max(G): the length the CFL condition uses
-  inline double shortest_axis(const Mat3 &G)
-  {
-    return 1.0 / sym_eigenvalues(G)(2);
   }
 
 }    // namespace pairmath

@@ -19,6 +19,7 @@
 #include "fix_asph.h"
 
 #include "asph_args.h"
+#include "asph_atom_math.h"
 #include "asph_compat.h"
 #include "asph_layout.h"
 #include "asph_math.h"
@@ -588,8 +589,7 @@ void FixASPH::post_run()
 
 void FixASPH::g_rate(int i, const PairASPH *p)
 {
-  const am::Mat3 L = am::load_mat9(p->velgrad()[i]);
-  am::store_mat9(am::dGdt(am::load_mat9(atom->smd_data_9[i]), L), gdot[i]);
+  asphtribo::atommath::dGdt(atom->smd_data_9[i], p->velgrad()[i], gdot[i]);
 }
 
 void FixASPH::copy_velgrad()
@@ -623,7 +623,7 @@ double FixASPH::cfl_estimate(bool log)
         am::eos_sound_speed(par.h_cr, rho, am::eos_pressure(par.h_cr, rho, atom->esph[i]));
     const double csig = pm::signal_speed(c, par.shear, rho);
     if (!(csig > 0.0)) continue;
-    const double h = pm::shortest_axis(am::load_mat9(atom->smd_data_9[i]));
+    const double h = asphtribo::atommath::shortest_axis(atom->smd_data_9[i]);
     if (cfl * h / csig < mine.value) {
       mine.value = cfl * h / csig;
       imin = i;

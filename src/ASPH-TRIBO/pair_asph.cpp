@@ -6,6 +6,7 @@
 #include "pair_asph.h"
 
 #include "asph_args.h"
+#include "asph_atom_math.h"
 #include "asph_compat.h"
 #include "asph_files.h"
 #include "asph_layout.h"
@@ -390,8 +391,7 @@ void PairASPH::stress_rates()
       for (int k = 0; k < 6; ++k) dS[i][k] = 0.0;
       continue;
     }
-    am::store_sym6(am::jaumann_dSdt(am::load_sym6(smat[i]), am::load_mat9(L[i]), par.shear),
-                   dS[i]);
+    asphtribo::atommath::jaumann_dSdt(smat[i], L[i], par.shear, dS[i]);
   }
 }
 

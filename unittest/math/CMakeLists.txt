@@ -1,5 +1,6 @@
 # GoogleTest unit tests of the header-only math layer (src/ASPH-TRIBO/asph_math.h, the pair
-# evaluator asph_pair_eval.h) against the Eigen reference asph_pair_reference.h; no LAMMPS.
+# evaluator asph_pair_eval.h, the per-atom math asph_atom_math.h) against the Eigen
+# references asph_pair_reference.h and asph_math.h; no LAMMPS.
 # Added by unittest/CMakeLists.txt; also builds on its own: cmake -S unittest/math -B build-math
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.16)
@@ -26,7 +27,7 @@ get_filename_component(ASPHTRIBO_MATH_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../../
 # loop's file needs the package's -fno-trapping-math (pair_asph_cluster.cpp, CMakeLists.txt)
 set(_loop_src ${ASPHTRIBO_MATH_INCLUDE}/pair_asph_cluster.cpp)
 add_executable(test_asph_math test_kernel.cpp test_tensor.cpp test_vexp.cpp
-               test_pair_eval.cpp test_cluster_loop.cpp ${_loop_src})
+               test_pair_eval.cpp test_atom_math.cpp test_cluster_loop.cpp ${_loop_src})
 set_source_files_properties(${_loop_src} TARGET_DIRECTORY test_asph_math
                             PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(test_asph_math PRIVATE ${ASPHTRIBO_MATH_INCLUDE})
