@@ -40,6 +40,7 @@ target_compile_options(asphtribo_objs PRIVATE -Wall -Wextra -Wno-unused-paramete
 # the vectorised pair loop: GCC if-converts (and so vectorises) its masked lanes only if
 # FP operations may be speculated; results are unchanged (LAMMPS enables no FP traps)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO/pair_asph_cluster.cpp
+                            ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO/pair_asph_dispatch.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 # OpenMP threads in pair_style asph (doc/pair_asph.md, Threads: LAMMPS' count or keyword threads)
 find_package(OpenMP)
@@ -65,7 +66,7 @@ endif()
 # the pair loop alone, timed without LAMMPS (bench/loop_bench.py; built on request only:
 # cmake --build BUILD --target asph_loop_bench)
 add_executable(asph_loop_bench EXCLUDE_FROM_ALL bench/loop_bench.cpp
-               src/ASPH-TRIBO/pair_asph_cluster.cpp)
+               src/ASPH-TRIBO/pair_asph_cluster.cpp src/ASPH-TRIBO/pair_asph_dispatch.cpp)
 target_include_directories(asph_loop_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO)
 target_link_libraries(asph_loop_bench PRIVATE Eigen3::Eigen)
 target_compile_options(asph_loop_bench PRIVATE -Wall -Wextra -fopenmp-simd)

@@ -12,6 +12,7 @@
 
 #include "asph_math.h"
 #include "pair_asph_cluster.h"
+#include "pair_asph_dispatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -24,7 +25,7 @@
 #include <vector>
 
 namespace am = asphtribo::math;
-namespace pk = asphtribo::pairkernel;
+namespace pk = asphtribo::pairloop;
 
 namespace {
 // 64-byte aligned storage, as pair_style asph gets from LAMMPS' Memory::smalloc (a
@@ -100,10 +101,10 @@ int main(int argc, char **argv)
   cl.build(xp.data(), type.data(), n, n, typeflag, interact, cutp, 0.3, 1);
 
   // the blocks: sigma/rho^2 compressive with some shear, c, rho and m the same for all
-  AlignedVector<double> cdata((std::size_t) cl.nclus * pk::NF * pk::W);
+  AlignedVector<double> cdata((std::size_t) cl.nclus * pk::NF * pk::LANES);
   AlignedVector<float> cdataf(cdata.size());
   for (int c = 0; c < cl.nclus; ++c) {
-    double *blk = &cdata[(std::size_t) c * pk::NF * pk::W];
+    double *blk = &cdata[(std::size_t) c * pk::NF * pk::LANES];
     pk::pack_cluster(cl, c, blk, [&](double *b, int l, int i) {
       const double sr[6] = {-1e3 * (1 + 0.1 * U(gen)), -1e3, -1e3, 10 * U(gen), 10 * U(gen),
                             10 * U(gen)};
@@ -111,10 +112,10 @@ int main(int argc, char **argv)
                     MASS);
       return &x[3 * i];
     });
-    pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::W]);
+    pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::LANES]);
   }
-  const pk::Setup s = cl.setup(kp.alpha_W, kp.eta_cut, 2.0, 5.0, 0.01, cdata.data(),
-                               cdataf.data(), cutsq);
+  const pk::Setup s = pk::loop_setup(pk::loop_model(kp.alpha_W, kp.eta_cut, 2.0, 5.0, 0.01), cl,
+                                     cdata.data(), cdataf.data(), cutsq);
 
   // the passes listed and the passes run (the loop's skip test; no ghosts here)
   long listed = 0, run = 0;
@@ -129,14 +130,18 @@ int main(int argc, char **argv)
       }
     }
 
-  AlignedVector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::W);
+  pk::LoopVariant variant;    // newton on, the dissipative viscosity, no virial
+  variant.isa = loop;
+  variant.newton = true;
+  variant.mixed = mixed;
+  AlignedVector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::LANES);
   double best = 1e30;
   pk::Counts cnt{};
   for (int r = 0; r < reps; ++r) {
     std::fill(acc.begin(), acc.end(), 0.0);
     cnt = {0.0, 0.0, 0.0};
     const auto t0 = std::chrono::steady_clock::now();
-    pk::run_cluster_loop(loop, 1, 0, 0, mixed, s, 0, cl.nclocal, acc.data(), cnt);
+    pk::run_cluster_loop(variant, s, 0, cl.nclocal, acc.data(), cnt);
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   const double pairs = 0.5 * cnt.cut;
@@ -155,7 +160,7 @@ int main(int argc, char **argv)
   std::printf("loop %s precision %s cut %g um: %d atoms, %.0f pairs, %ld of %ld passes run "
               "(%.3f), lanes of those holding a pair %.3f\n",
               pk::cluster_loop_name(loop), mixed ? "mixed" : "double", cut, n, pairs, run, listed,
-              (double) run / listed, pairs / (pk::W * (double) run));
+              (double) run / listed, pairs / (pk::LANES * (double) run));
   std::printf("time %.4f s (min of %d)  %.2f ns per pass run  %.3f ns per pair  "
               "sum of f %.2e %.2e %.2e  hash %016llx\n",
               best, reps, 1e9 * best / run, 1e9 * best / pairs, fsum[0], fsum[1], fsum[2],

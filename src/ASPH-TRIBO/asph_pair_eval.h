@@ -44,7 +44,7 @@ namespace paireval {
 
   // the per-atom values of one atom of the pair, in T. pair_eval reads an atom through
   // these accessors only: the pair loop passes a view of its cluster block with the
-  // same accessors instead (pairkernel::LaneSide), so that each load stays where its
+  // same accessors instead (pairloop::LaneSide), so that each load stays where its
   // value is used (loaded up front, the values would take registers through the pair)
   template <typename T> struct Side {
     T gg_[6];    // G^T G, Voigt xx yy zz xy xz yz: |G r|^2 = r.(G^T G r), grad from G^T G r

@@ -13,6 +13,7 @@
 #include "asph_math.h"
 #include "asph_pair_math.h"
 #include "pair_asph_cluster.h"
+#include "pair_asph_dispatch.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -42,7 +43,7 @@ using namespace LAMMPS_NS;
 namespace am = asphtribo::math;
 namespace pm = asphtribo::pairmath;
 namespace pp = asphtribo::params;
-namespace pk = asphtribo::pairkernel;
+namespace pk = asphtribo::pairloop;
 using am::Mat3;
 using am::Vec3;
 
@@ -165,7 +166,7 @@ void PairASPH::build_clusters()
   clist_ncalls = neighbor->ncalls;
   clist_nlocal = nlocal;
   clist_nall = nall;
-  const size_t need = (size_t) clist->nclus * pk::NF * pk::W;
+  const size_t need = (size_t) clist->nclus * pk::NF * pk::LANES;
   if (need > cdata_size) {
     memory->sfree(cdata);
     cdata_size = need + need / 8;
@@ -197,14 +198,15 @@ void PairASPH::compute(int eflag, int vflag)
   const am::KernelParams kp = am::kernel_params(par.alpha_W, par.eta_cut);
   fill_tables();
   pack_atoms(kp.norm);
-  const pk::Setup ks = clist->setup(kp.alpha_W, kp.eta_cut, par.alpha_Pi, par.beta_Pi, par.eps,
-                                    cdata, cdataf, cutsq);
+  const pk::Setup ks =
+      pk::loop_setup(pk::loop_model(kp.alpha_W, kp.eta_cut, par.alpha_Pi, par.beta_Pi, par.eps),
+                     *clist, cdata, cdataf, cutsq);
 
   // the virial per pair is needed only without fdotr or per atom (pair asph keeps
   // centroidstressflag = CENTROID_SAME, so the centroid virial is the per-atom one): the
   // vector loop then also sums r (x) f into each atom, half per side, as ev_tally_xyz
   const int need_virial = vflag_atom || (vflag_global && !vflag_fdotr);
-  grow_thread_buffers(nthreads, (size_t) clist->nclus * pk::NACC * pk::W);
+  grow_thread_buffers(nthreads, (size_t) clist->nclus * pk::NACC * pk::LANES);
   std::vector<double> vpart(need_virial ? 6 * nthreads : 0, 0.0);
   run_loop(ks, need_virial, vpart.data());
   if (need_virial && vflag_global && !vflag_fdotr) tally_virial(vpart.data());
@@ -259,7 +261,7 @@ void PairASPH::pack_atoms(double norm)
   const int *type = atom->type;
   const int mixed = par.precision == pp::PRECISION_MIXED;
   const int nclus = clist->nclus;
-  const size_t nblk = (size_t) nclus * pk::NF * pk::W;
+  const size_t nblk = (size_t) nclus * pk::NF * pk::LANES;
   if (mixed && nblk > cdataf_size) {
     memory->sfree(cdataf);
     cdataf_size = nblk + nblk / 8;
@@ -269,13 +271,13 @@ void PairASPH::pack_atoms(double norm)
 #pragma omp parallel for schedule(static) num_threads(nthreads)
 #endif
   for (int c = 0; c < nclus; ++c) {
-    double *blk = cdata + (size_t) c * pk::NF * pk::W;
+    double *blk = cdata + (size_t) c * pk::NF * pk::LANES;
     pk::pack_cluster(*clist, c, blk, [&](double *b, int l, int i) {
       pk::pack_atom(b, l, x[i], vest[i], gmat[i], norm * detG[i], sr[i], csound[i], rho[i],
                     mass[type[i]]);
       return x[i];
     });
-    if (mixed) pk::to_float_block(blk, cdataf + (size_t) c * pk::NF * pk::W);
+    if (mixed) pk::to_float_block(blk, cdataf + (size_t) c * pk::NF * pk::LANES);
   }
 }
 
@@ -319,9 +321,12 @@ void PairASPH::loop_clusters(const pk::Setup &ks, int need_virial, double *acc, 
   // only the accumulators this loop writes need zeros
   for (int c = 0; c < cl.nclus; ++c)
     std::fill(acc + pk::acc_at(c, 0, 0), acc + pk::acc_at(c, nacc, 0), 0.0);
-  const int newton_pair = force->newton_pair;
-  const int paper = par.visc == pp::VISC_PAPER;
-  const int mixed = par.precision == pp::PRECISION_MIXED;
+  pk::LoopVariant variant;
+  variant.isa = loop;
+  variant.newton = force->newton_pair;
+  variant.paper = par.visc == pp::VISC_PAPER;
+  variant.virial = need_virial;
+  variant.mixed = par.precision == pp::PRECISION_MIXED;
   const int chunk = 4;
   const int nchunk = (cl.nclocal + chunk - 1) / chunk;
 #if defined(_OPENMP)
@@ -330,7 +335,7 @@ void PairASPH::loop_clusters(const pk::Setup &ks, int need_virial, double *acc, 
   for (int c = 0; c < nchunk; ++c) {
     const int lo = c * chunk, hi = std::min(cl.nclocal, lo + chunk);
     pk::Counts one = {0.0, 0.0, 0.0};
-    pk::run_cluster_loop(loop, newton_pair, paper, need_virial, mixed, ks, lo, hi, acc, one);
+    pk::run_cluster_loop(variant, ks, lo, hi, acc, one);
     cnt.cut += one.cut;
     cnt.kernel += one.kernel;
     cnt.visc += one.visc;
@@ -353,7 +358,7 @@ void PairASPH::reduce_threads(int need_virial, double *vsum6)
 #endif
   for (int c = 0; c < cl.nclus; ++c) {
     for (int l = 0; l < cl.nvalid[c]; ++l) {
-      const int i = cl.perm[(size_t) c * pk::W + l];
+      const int i = cl.perm[(size_t) c * pk::LANES + l];
       for (int t = 0; t < nth; ++t) {
         const double *b = tbuf + (size_t) t * tbuf_stride;
         for (int a = 0; a < 3; ++a) f[i][a] += b[pk::acc_at(c, pk::AF + a, l)];
@@ -433,7 +438,7 @@ void PairASPH::report(const double *semi_axis)
   // npairs_cut (i-j and j-i), once per evaluation
   double lanes = 0.0;
   for (int A = 0; A < clist->nclocal; ++A)
-    lanes += (double) clist->nvalid[A] * pk::W * (clist->first[A + 1] - clist->first[A]);
+    lanes += (double) clist->nvalid[A] * pk::LANES * (clist->first[A + 1] - clist->first[A]);
   double counts[5] = {npairs_cut, npairs_kernel, 0.0, lanes, (double) clist->jc.size()}, all[5];
   for (int i = 0; i < atom->nlocal; ++i)
     if (typeflag[atom->type[i]]) counts[2] += 1.0;
@@ -455,7 +460,7 @@ void PairASPH::report(const double *semi_axis)
   utils::logmesg(lmp,
                  "pair_style asph: {:.0f} cluster pairs of {} atoms, {:.1f}% of the lanes "
                  "evaluated hold a pair within the cutoff\n",
-                 all[4], pk::W, all[3] > 0.0 ? 100.0 * 0.5 * all[0] / all[3] : 0.0);
+                 all[4], pk::LANES, all[3] > 0.0 ? 100.0 * 0.5 * all[0] / all[3] : 0.0);
   for (int i = 1; i <= ntypes; ++i)
     for (int j = i; j <= ntypes; ++j) {
       if (!setflag[i][j]) continue;

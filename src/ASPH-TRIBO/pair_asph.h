@@ -22,7 +22,7 @@ PairStyle(asph,PairASPH);
 #include <string>
 
 namespace asphtribo {
-namespace pairkernel {
+namespace pairloop {
   class ClusterList;
   struct Counts;
   struct Setup;
@@ -77,7 +77,7 @@ class PairASPH : public Pair {
   double visc_power_local;
   // the cluster-pair list and its per-step records (pair_asph_cluster.h), rebuilt
   // when LAMMPS re-neighbours; pair asph requests no LAMMPS neighbour list
-  asphtribo::pairkernel::ClusterList *clist;
+  asphtribo::pairloop::ClusterList *clist;
   bigint clist_ncalls;
   int clist_nlocal, clist_nall;
   double *cdata;              // cluster blocks, NF x W doubles each
@@ -104,9 +104,9 @@ class PairASPH : public Pair {
   bool clusters_outdated() const;
   void fill_tables();
   void pack_atoms(double norm);
-  void run_loop(const asphtribo::pairkernel::Setup &ks, int need_virial, double *vpart);
-  void loop_clusters(const asphtribo::pairkernel::Setup &ks, int need_virial, double *acc,
-                     asphtribo::pairkernel::Counts &cnt);
+  void run_loop(const asphtribo::pairloop::Setup &ks, int need_virial, double *vpart);
+  void loop_clusters(const asphtribo::pairloop::Setup &ks, int need_virial, double *acc,
+                     asphtribo::pairloop::Counts &cnt);
   void reduce_threads(int need_virial, double *vsum6);
   void tally_virial(const double *vpart);
   void stress_rates();

@@ -4,7 +4,7 @@
    Built whenever LAMMPS re-neighbours (atoms are re-ordered and the ghosts
    rebuilt then), from the atoms' positions alone; pair_style asph requests no
    LAMMPS neighbour list. The atoms of each type, owned and ghost separately, are
-   cut into compact clusters of W atoms by recursive bisection along the longest
+   cut into compact clusters of LANES atoms by recursive bisection along the longest
    extent (the last cluster of each set padded). A pair of clusters is listed when their bounding boxes are
    closer than the type pair's cutoff + the neighbour skin, so every atom pair
    within the cutoff stays covered until the next re-neighbouring, as with a
@@ -26,7 +26,9 @@
 #include <vector>
 
 namespace asphtribo {
-namespace pairkernel {
+namespace pairloop {
+
+  struct CellGrid;    // the grid search's cells (pair_asph_cluster.cpp)
 
   class ClusterList {
    public:
@@ -40,18 +42,29 @@ namespace pairkernel {
                int newton, int nthreads = 1);
 
     int nclocal = 0, nclus = 0;     // owned clusters [0, nclocal), then ghost ones
-    std::vector<int> perm;          // nclus x W: atom index of each lane, -1 = padding
+    std::vector<int> perm;          // nclus x LANES: atom index of each lane, -1 = padding
     std::vector<int> ctype, nvalid; // per cluster
     std::vector<double> box;        // per cluster: bounding box lo xyz, hi xyz (pair
                                     // asph refreshes it every step)
     std::vector<int> first, jc;     // CSR over owned clusters: their j clusters
     std::vector<unsigned char> jrule;    // per jc entry: the ghost rule per lane
     double lane_fill() const;       // real atoms / lanes
-    // the pair loop's set-up over this list: the model's parameters, the blocks
-    // (cdataf: the float ones of precision mixed, or null), cutsq[ti][tj]
-    Setup setup(double alpha_W, double eta_cut, double alpha_Pi, double beta_Pi, double eps,
-                const double *cdata, const float *cdataf, double **cutsq) const;
+
+   private:
+    void make_clusters(const double *const *x, const int *type, int nlocal, int nall,
+                       const int *typeflag, int ntypes);
+    void make_boxes(const double *const *x, double &hmax, double *clo, double *chi);
+    void list_of(int A, const CellGrid &g, int *const *interact, const double *const *cut,
+                 double skin, int newton, std::vector<int> &jcv,
+                 std::vector<unsigned char> &rv) const;
+    void make_pairs(const CellGrid &g, int *const *interact, const double *const *cut,
+                    double skin, int newton, int nthreads);
   };
+
+  // the pair loop's set-up: the model's parameters (loop_model), this list, its blocks
+  // (cdataf: the float ones of precision mixed, or null) and cutsq[ti][tj]
+  Setup loop_setup(const LoopModel &model, const ClusterList &cl, const double *cdata,
+                   const float *cdataf, double **cutsq);
 
   // cluster c's block (at blk) and this step's bounding box: atom(blk, l, i) packs atom i
   // into lane l (pack_atom) and returns its position; padding lanes get pack_pad. (Shared
@@ -60,8 +73,8 @@ namespace pairkernel {
   inline void pack_cluster(ClusterList &cl, int c, double *blk, PackAtom atom)
   {
     double *bx = &cl.box[(std::size_t) 6 * c];
-    for (int l = 0; l < W; ++l) {
-      const int i = cl.perm[(std::size_t) c * W + l];
+    for (int l = 0; l < LANES; ++l) {
+      const int i = cl.perm[(std::size_t) c * LANES + l];
       if (i < 0) {
         pack_pad(blk, l);
         continue;
@@ -74,25 +87,7 @@ namespace pairkernel {
     }
   }
 
-  // the vectorised loop (pair_asph_loop.h) compiled for AVX-512, AVX2 + FMA and the
-  // baseline (pair_style asph keyword isa). find_cluster_loop: the loop's id for "auto"
-  // (the widest that this CPU and build run), "avx512", "avx2" or "baseline";
-  // LOOP_UNSUPPORTED for a loop that the CPU lacks or the build has not compiled,
-  // LOOP_UNKNOWN for any other name.
-  enum { LOOP_BASELINE = 0, LOOP_AVX2 = 1, LOOP_AVX512 = 2, NLOOPS = 3 };
-  enum { LOOP_UNKNOWN = -1, LOOP_UNSUPPORTED = -2 };
-  int find_cluster_loop(const std::string &isa);
-  // the same for a given set of loops that run (bit k: loop id k), and that set here
-  int find_cluster_loop(const std::string &isa, unsigned runnable);
-  unsigned runnable_loops();
-  const char *cluster_loop_name(int loop);    // "avx512", "avx2" or "baseline"
-  // run loop `loop` (an id from find_cluster_loop) over the owned clusters [lo, hi);
-  // virial: also the per-pair virial (accumulators AV); mixed: the per-pair arithmetic
-  // in float (Setup::cdataf), the sums in double (drho, du and L after float partial sums)
-  void run_cluster_loop(int loop, int newton, int paper, int virial, int mixed, const Setup &s,
-                        int lo, int hi, double *acc, Counts &cnt);
-
-}    // namespace pairkernel
+}    // namespace pairloop
 }    // namespace asphtribo
 
 #endif

@@ -4,11 +4,11 @@
    The physics of a pair is paireval::pair_eval (asph_pair_eval.h), called for
    every lane of a vectorised pass; this file holds the cluster iteration, the
    lane masks, the passes and the accumulation of the pair terms. Atoms
-   are grouped into clusters of W spatially close atoms of one type
+   are grouped into clusters of LANES spatially close atoms of one type
    (pair_asph_cluster.h); a cluster's per-atom records are stored field by field
-   (structure of arrays, W lanes per field), so one i atom against one j cluster
-   is one pass of W lanes with contiguous loads and no gathers (two i atoms, 2W
-   lanes, in the float loop for AVX-512: cluster_loop's R), and the j-side
+   (structure of arrays, LANES lanes per field), so one i atom against one j
+   cluster is one pass of LANES lanes with contiguous loads and no gathers (two i
+   atoms, 2 LANES lanes, in the float loop for AVX-512: cluster_loop's R), and the j-side
    sums of a cluster pair are contiguous vector adds. The physics tests
    (unittest/physics) pin it against the reference pair sum; doc/performance.md
    says what it costs.
@@ -26,12 +26,12 @@
    add exact zeros: padding lanes hold a finite dummy atom far away.
 
    Accumulation: each thread has its own buffer in the cluster layout
-   (NACC x W doubles per cluster, owned and ghost clusters), summed in thread
+   (NACC x LANES doubles per cluster, owned and ghost clusters), summed in thread
    order afterwards.
 ------------------------------------------------------------------------- */
 
-#ifndef ASPHTRIBO_PAIR_ASPH_KERNEL_H
-#define ASPHTRIBO_PAIR_ASPH_KERNEL_H
+#ifndef ASPHTRIBO_PAIR_ASPH_LOOP_H
+#define ASPHTRIBO_PAIR_ASPH_LOOP_H
 
 #include "asph_pair_eval.h"
 
@@ -42,11 +42,11 @@
 #include <type_traits>
 
 namespace asphtribo {
-namespace pairkernel {
+namespace pairloop {
 
-  constexpr int W = 8;    // lanes per cluster
+  constexpr int LANES = 8;    // atoms per cluster, the lanes of one pass (R = 1)
 
-  // fields of a per-atom record (each a row of W lanes in a cluster block)
+  // fields of a per-atom record (each a row of LANES lanes in a cluster block)
   enum {
     G = 0,        // 9, row-major G
     WN = 9,       // kernel_norm(alpha_W) det G
@@ -65,47 +65,60 @@ namespace pairkernel {
   enum { AF = 0, ADRHO = 3, ADU = 4, AL = 5, AV = 14, NACC = 20 };
 
   // field f of lane l of cluster c
-  inline std::size_t at(int c, int f, int l) { return ((std::size_t) c * NF + f) * W + l; }
-  inline std::size_t acc_at(int c, int k, int l) { return ((std::size_t) c * NACC + k) * W + l; }
+  inline std::size_t at(int c, int f, int l) { return ((std::size_t) c * NF + f) * LANES + l; }
+  inline std::size_t acc_at(int c, int k, int l) { return ((std::size_t) c * NACC + k) * LANES + l; }
 
   // the record of atom (lane l of the block at blk)
   inline void pack_atom(double *blk, int l, const double *x, const double *v, const double *g,
                         double wn, const double *sr, double c, double rho, double m)
   {
-    for (int k = 0; k < 9; ++k) blk[(G + k) * W + l] = g[k];
-    blk[WN * W + l] = wn;
-    for (int k = 0; k < 6; ++k) blk[(SR + k) * W + l] = sr[k];
-    blk[C * W + l] = c;
-    blk[IRHO * W + l] = 1.0 / rho;
-    blk[M * W + l] = m;
-    blk[MRHO * W + l] = m / rho;
-    for (int a = 0; a < 3; ++a) blk[(X + a) * W + l] = x[a], blk[(V + a) * W + l] = v[a];
+    for (int k = 0; k < 9; ++k) blk[(G + k) * LANES + l] = g[k];
+    blk[WN * LANES + l] = wn;
+    for (int k = 0; k < 6; ++k) blk[(SR + k) * LANES + l] = sr[k];
+    blk[C * LANES + l] = c;
+    blk[IRHO * LANES + l] = 1.0 / rho;
+    blk[M * LANES + l] = m;
+    blk[MRHO * LANES + l] = m / rho;
+    for (int a = 0; a < 3; ++a) blk[(X + a) * LANES + l] = x[a], blk[(V + a) * LANES + l] = v[a];
     const int ab[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
     for (int k = 0; k < 6; ++k) {
       const int a = ab[k][0], b = ab[k][1];
-      blk[(GG + k) * W + l] = g[a] * g[b] + g[3 + a] * g[3 + b] + g[6 + a] * g[6 + b];
+      blk[(GG + k) * LANES + l] = g[a] * g[b] + g[3 + a] * g[3 + b] + g[6 + a] * g[6 + b];
     }
   }
 
   // a padding lane: finite, far from everything (outside every cutoff), W = 0
   inline void pack_pad(double *blk, int l)
   {
-    for (int f = 0; f < NF; ++f) blk[f * W + l] = 0.0;
-    for (int k : {0, 4, 8}) blk[(G + k) * W + l] = 1.0;
-    for (int k = 0; k < 3; ++k) blk[(GG + k) * W + l] = 1.0;
-    blk[C * W + l] = blk[IRHO * W + l] = blk[M * W + l] = blk[MRHO * W + l] = 1.0;
-    for (int a = 0; a < 3; ++a) blk[(X + a) * W + l] = 1.0e10;
+    for (int f = 0; f < NF; ++f) blk[f * LANES + l] = 0.0;
+    for (int k : {0, 4, 8}) blk[(G + k) * LANES + l] = 1.0;
+    for (int k = 0; k < 3; ++k) blk[(GG + k) * LANES + l] = 1.0;
+    blk[C * LANES + l] = blk[IRHO * LANES + l] = blk[M * LANES + l] = blk[MRHO * LANES + l] = 1.0;
+    for (int a = 0; a < 3; ++a) blk[(X + a) * LANES + l] = 1.0e10;
   }
 
   // the float copy of a packed block (precision mixed): every field rounded once
   inline void to_float_block(const double *blk, float *blkf)
   {
-    for (int k = 0; k < NF * W; ++k) blkf[k] = (float) blk[k];
+    for (int k = 0; k < NF * LANES; ++k) blkf[k] = (float) blk[k];
   }
 
-  struct Setup {
+  // the model's parameters that the loop reads: the kernel's alpha_W and eta_cut^2, the
+  // artificial viscosity's alpha_Pi, beta_Pi and eps^2 (loop_model)
+  struct LoopModel {
     double alpha_W, etacut2, alpha_Pi, beta_Pi, eps2;
-    const double *cdata;     // cluster blocks, NF x W doubles each
+  };
+
+  inline LoopModel loop_model(double alpha_W, double eta_cut, double alpha_Pi, double beta_Pi,
+                              double eps)
+  {
+    return {alpha_W, eta_cut * eta_cut, alpha_Pi, beta_Pi, eps * eps};
+  }
+
+  // what one run of the loop reads: the model and the cluster list with its blocks
+  // (loop_setup, pair_asph_cluster.h)
+  struct Setup : LoopModel {
+    const double *cdata;     // cluster blocks, NF x LANES doubles each
     const float *cdataf;     // the same in float (precision mixed; x is read from cdata)
     const int *ctype;        // atom type of each cluster
     const int *nvalid;       // real atoms of each cluster (they come first)
@@ -116,11 +129,11 @@ namespace pairkernel {
     int nclocal;             // clusters [0, nclocal) hold owned atoms
   };
 
-  // per lane of a pass (R = 1: lanes 0..W-1; R = 2: 2W lanes, the second W for the
-  // pass's second i atom): the j lane minus the i atom's offset in the pass, and that
+  // per lane of a pass (R = 1: lanes 0..LANES-1; R = 2: 2 LANES lanes, the second
+  // LANES for the pass's second i atom): the j lane minus the i atom's offset in the pass, and that
   // offset (the self pair's triangle and the i padding are tested with these)
-  alignas(64) constexpr double DLANE[2 * W] = {0, 1, 2, 3, 4, 5, 6, 7, -1, 0, 1, 2, 3, 4, 5, 6};
-  alignas(64) constexpr double IOFF[2 * W] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};
+  alignas(64) constexpr double DLANE[2 * LANES] = {0, 1, 2, 3, 4, 5, 6, 7, -1, 0, 1, 2, 3, 4, 5, 6};
+  alignas(64) constexpr double IOFF[2 * LANES] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};
 
   // squared distance of the point (x0, x1, x2) from the box bx (lo xyz, hi xyz), 0 inside:
   // the loop skips an i atom whose distance from a j cluster's box is not within the
@@ -186,26 +199,26 @@ namespace pairkernel {
   // i field f of lane l: isrc[f * IS + l * IL], coordinate k: ix[k * IS + l * IL];
   // j field f: jsl[f * P + l], coordinate k: jxl[k * P + l].
   template <int NEWTON, bool VIRIAL, paireval::Visc VISC, typename T, int R, typename TQ,
-            int NA, int P = R * W>
+            int NA, int P = R * LANES>
   inline __attribute__((always_inline)) void
   lane_pass(const ClusterPair &cp, int a, int na, const double *__restrict ix,
             const T *__restrict isrc, const double *__restrict jxl, const T *__restrict jsl,
             double (&ib)[NA][P], TQ *__restrict ibq, double *__restrict jdl,
             TQ *__restrict jql, double (&lsum)[3][P], const paireval::Params<T> &prm)
   {
-    constexpr int IS = R > 1 ? P : W, IL = R > 1 ? 1 : 0;
+    constexpr int IS = R > 1 ? P : LANES, IL = R > 1 ? 1 : 0;
     constexpr bool MIX = sizeof(T) < sizeof(double);
     constexpr int QU = ADU - ADRHO, QL = AL - ADRHO;    // du and L as offsets from drho
     const double cs = cp.cs, wcount = cp.wcount;
     const bool rule = cp.rule, ghost = cp.ghost;
     // the self pair's upper triangle, compared in doubles: an int lane test
     // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
-    const double lmin = cp.self ? a + 0.5 : -(double) W;
+    const double lmin = cp.self ? a + 0.5 : -(double) LANES;
     const double imax = na - a - 0.5;    // R > 1: lanes of an i atom past na are off
     auto I = [isrc](int f, int l) -> T { return isrc[f * IS + l * IL]; };
     auto J = [jsl](int f, int l) -> T { return jsl[f * P + l]; };
-    // the lane count as a constant: GCC 12 vectorises the lane loop of every instance
-    // (one zmm per field on AVX-512, ymm on AVX2; doc/performance.md section 5)
+    // the lane count as a compile-time constant, so that the lane loop is vectorised
+    // in every instance (doc/performance.md section 5)
     constexpr int nl = P;
 
 #pragma omp simd
@@ -234,7 +247,7 @@ namespace pairkernel {
       const T mi = I(M, l), mjm = J(M, l), mrhoi = I(MRHO, l);
       // i side: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
       // (mixed: the pair's force m_i m_j A g itself, so that j gets exactly minus
-      // what i gets; double keeps m_i for the end, as the results have always been)
+      // what i gets; double multiplies the i sum by m_i once, in reduce_i)
       ib[AF][l] += (MIX ? mi * mjm : mjm) * Ag0;
       ib[AF + 1][l] += (MIX ? mi * mjm : mjm) * Ag1;
       ib[AF + 2][l] += (MIX ? mi * mjm : mjm) * Ag2;
@@ -288,12 +301,12 @@ namespace pairkernel {
   inline __attribute__((always_inline)) void expand_i(const T *pat, const double *pa,
                                                       IEXP &iexp, IXP &ixp)
   {
-    for (int p = 0; p < W / R; ++p)
+    for (int p = 0; p < LANES / R; ++p)
       for (int h = 0; h < R; ++h) {
         for (int f = 0; f < NF; ++f)
-          for (int l = 0; l < W; ++l) iexp[p][f][h * W + l] = pat[f * W + R * p + h];
+          for (int l = 0; l < LANES; ++l) iexp[p][f][h * LANES + l] = pat[f * LANES + R * p + h];
         for (int k = 0; k < 3; ++k)
-          for (int l = 0; l < W; ++l) ixp[p][k][h * W + l] = pa[(X + k) * W + R * p + h];
+          for (int l = 0; l < LANES; ++l) ixp[p][k][h * LANES + l] = pa[(X + k) * LANES + R * p + h];
       }
   }
 
@@ -301,32 +314,32 @@ namespace pairkernel {
   template <typename T>
   inline __attribute__((always_inline)) void prefetch_j(const Setup &s, const T *tdata, int Bn)
   {
-    const char *nt = (const char *) (tdata + (std::size_t) Bn * NF * W);
-    for (int o = 0; o < (int) (NF * W * sizeof(T)); o += 64) __builtin_prefetch(nt + o);
-    const char *nx = (const char *) (s.cdata + ((std::size_t) Bn * NF + X) * W);
-    for (int o = 0; o < (int) (3 * W * sizeof(double)); o += 64) __builtin_prefetch(nx + o);
+    const char *nt = (const char *) (tdata + (std::size_t) Bn * NF * LANES);
+    for (int o = 0; o < (int) (NF * LANES * sizeof(T)); o += 64) __builtin_prefetch(nt + o);
+    const char *nx = (const char *) (s.cdata + ((std::size_t) Bn * NF + X) * LANES);
+    for (int o = 0; o < (int) (3 * LANES * sizeof(double)); o += 64) __builtin_prefetch(nx + o);
   }
 
   // R > 1: the j cluster's fields and x, R times over the lanes of a pass, and the zeroed
   // double j sums that the passes write (force and virial; [QA, NA) and [0, ADRHO)).
   // (Copies a field at a time, by memcpy: GCC turns element loops into scalar moves and
-  // dst[l] = src[l % W] into gathers. These copies, zeroing and folds are a large share
+  // dst[l] = src[l % LANES] into gathers. These copies, zeroing and folds are a large share
   // of this loop's time, doc/performance.md sec. 6)
   template <int R, int NA, int QA, typename T, class JEXP, class JXP, class JT>
   inline __attribute__((always_inline)) void expand_j(const T *pbt, const double *pb,
                                                       JEXP &jexp, JXP &jxp, JT &jt)
   {
-    constexpr int P = R * W;
+    constexpr int P = R * LANES;
     for (int f = 0; f < NF; ++f)
-      for (int h = 0; h < R; ++h) std::memcpy(&jexp[f][h * W], pbt + f * W, sizeof(T) * W);
+      for (int h = 0; h < R; ++h) std::memcpy(&jexp[f][h * LANES], pbt + f * LANES, sizeof(T) * LANES);
     for (int k = 0; k < 3; ++k)
-      for (int h = 0; h < R; ++h) std::memcpy(&jxp[k][h * W], pb + (X + k) * W, sizeof(double) * W);
+      for (int h = 0; h < R; ++h) std::memcpy(&jxp[k][h * LANES], pb + (X + k) * LANES, sizeof(double) * LANES);
     for (int k = 0; k < NA; ++k)
       if (k < ADRHO || k >= QA) std::memset(&jt[k][0], 0, sizeof(double) * P);
   }
 
   // PICK: the passes of A (bit p) whose i atoms some lane of B can reach (B's box bx is
-  // this step's) and, under the ghost rule, that do not lie above all of B in x: the W
+  // this step's) and, under the ghost rule, that do not lie above all of B in x: the LANES
   // atoms of A tested at once, without branches
   template <int R>
   inline __attribute__((always_inline)) unsigned
@@ -334,17 +347,17 @@ namespace pairkernel {
   {
     // (B's box in locals: read through bx, GCC reloads it in the lane loop)
     const double bb[6] = {bx[0], bx[1], bx[2], bx[3], bx[4], bx[5]};
-    alignas(64) double reach[W];
+    alignas(64) double reach[LANES];
 #pragma omp simd
-    for (int l = 0; l < W; ++l) {    // (padding atoms are far from every box)
-      const double xi0 = pa[X * W + l];
-      reach[l] = (box_gap2(xi0, pa[(X + 1) * W + l], pa[(X + 2) * W + l], bb) < cs) &
+    for (int l = 0; l < LANES; ++l) {    // (padding atoms are far from every box)
+      const double xi0 = pa[X * LANES + l];
+      reach[l] = (box_gap2(xi0, pa[(X + 1) * LANES + l], pa[(X + 2) * LANES + l], bb) < cs) &
               !(rule & (xi0 > bb[3]))
           ? 1.0
           : 0.0;
     }
     unsigned run = 0;
-    for (int l = 0; l < W; ++l) run |= (unsigned) (reach[l] != 0.0) << l;
+    for (int l = 0; l < LANES; ++l) run |= (unsigned) (reach[l] != 0.0) << l;
     if (R > 1) run = (run | (run >> 1)) & 0x55u;    // pass p: atoms 2p and 2p + 1
     return run;
   }
@@ -358,15 +371,15 @@ namespace pairkernel {
     bool reach = false;
     for (int h = 0; h < R; ++h) {
       const int ai = R * p + h;
-      const double xi0 = pa[X * W + ai];
-      reach = reach || (box_gap2(xi0, pa[(X + 1) * W + ai], pa[(X + 2) * W + ai], bx) < cs &&
+      const double xi0 = pa[X * LANES + ai];
+      reach = reach || (box_gap2(xi0, pa[(X + 1) * LANES + ai], pa[(X + 2) * LANES + ai], bx) < cs &&
                         !(rule && xi0 > bx[3]));
     }
     return reach;
   }
 
   // the j sums of a cluster pair's passes into B's accumulators ab: R > 1, the double sums
-  // jt folded into the cluster's W lanes; MIX, the float sums jtq of drho, du and L
+  // jt folded into the cluster's LANES lanes; MIX, the float sums jtq of drho, du and L
   template <bool MIX, int R, int NA, int QA, class JT, class JTQ>
   inline __attribute__((always_inline)) void fold_j(double *__restrict ab, JT &jt, JTQ &jtq)
   {
@@ -374,7 +387,7 @@ namespace pairkernel {
     if constexpr (R > 1) {
       auto fold = [&](int k) {
 #pragma omp simd
-        for (int l = 0; l < W; ++l) ab[k * W + l] += jt[k][l] + jt[k][W + l];
+        for (int l = 0; l < LANES; ++l) ab[k * LANES + l] += jt[k][l] + jt[k][LANES + l];
       };
       for (int k = 0; k < ADRHO; ++k) fold(k);
       for (int k = QA; k < NA; ++k) fold(k);
@@ -382,12 +395,12 @@ namespace pairkernel {
     if constexpr (MIX)
       for (int k = 0; k < NJQ; ++k)
 #pragma omp simd
-        for (int l = 0; l < W; ++l) {
+        for (int l = 0; l < LANES; ++l) {
           // (R > 1: the two halves added in float first, one convert instead of two)
           if constexpr (R > 1)
-            ab[(ADRHO + k) * W + l] += (double) (jtq[k][l] + jtq[k][W + l]);
+            ab[(ADRHO + k) * LANES + l] += (double) (jtq[k][l] + jtq[k][LANES + l]);
           else
-            ab[(ADRHO + k) * W + l] += (double) jtq[k][l];
+            ab[(ADRHO + k) * LANES + l] += (double) jtq[k][l];
         }
   }
 
@@ -396,7 +409,7 @@ namespace pairkernel {
   template <int R, typename T, class IA, class IAQ>
   inline __attribute__((always_inline)) void flush_i(unsigned &qrun, IA &ia, IAQ &iaq)
   {
-    constexpr int NJQ = AV - ADRHO, P = R * W;
+    constexpr int NJQ = AV - ADRHO, P = R * LANES;
     for (; qrun != 0; qrun &= qrun - 1) {
       const int p = __builtin_ctz(qrun) / R;
       for (int k = 0; k < NJQ; ++k)
@@ -415,12 +428,12 @@ namespace pairkernel {
                                                       const IA &ia)
   {
     for (int a = 0; a < na; ++a) {
-      const double mi = pa[M * W + a];
+      const double mi = pa[M * LANES + a];
       const int p = a / R, h = a % R;
       for (int k = 0; k < NA; ++k) {
         double sum = 0.0;
-        for (int l = 0; l < W; ++l) sum += ia[p][k][h * W + l];
-        ai[k * W + a] += ((k < ADRHO && !MIX) || k >= AV ? mi : 1.0) * sum;
+        for (int l = 0; l < LANES; ++l) sum += ia[p][k][h * LANES + l];
+        ai[k * LANES + a] += ((k < ADRHO && !MIX) || k >= AV ? mi : 1.0) * sum;
       }
     }
   }
@@ -430,11 +443,11 @@ namespace pairkernel {
   // T: the per-pair arithmetic (double; float for precision mixed: the separations,
   // the cutoff tests and the ghost rule stay in double, as do the sums: drho, du and L
   // after float partial sums, jtq and iaq).
-  // R: i atoms per pass. R = 1: one i atom (its fields broadcast) against the W lanes
-  // of a j cluster. R = 2: two i atoms against the j cluster twice, 2W lanes, for
-  // float on AVX-512 (16 lanes fill a zmm; W = 16 clusters would fill fewer lanes
+  // R: i atoms per pass. R = 1: one i atom (its fields broadcast) against the LANES lanes
+  // of a j cluster. R = 2: two i atoms against the j cluster twice, 2 LANES lanes, for
+  // float on AVX-512 (16 lanes fill a zmm; LANES = 16 clusters would fill fewer lanes
   // within the cutoff); the i fields of each pass and the j fields are first laid out
-  // lane by lane, and the j sums of a j cluster's passes are folded into its W lanes
+  // lane by lane, and the j sums of a j cluster's passes are folded into its LANES lanes
   // at the end. PICK: how the passes of a j cluster that can reach it are found
   // (pick_passes, or pass_reaches per pass: which each loop uses, the faster one,
   // doc/performance.md section 5).
@@ -448,8 +461,8 @@ namespace pairkernel {
   {
     static_assert(R == 1 || R == 2, "one or two i atoms per pass");
     constexpr int NA = VIRIAL ? NACC : AV;    // the accumulators this loop writes
-    constexpr int P = R * W;                  // lanes of a pass
-    constexpr int NP = W / R;                 // passes of one cluster A over one j cluster
+    constexpr int P = R * LANES;              // lanes of a pass
+    constexpr int NP = LANES / R;             // passes of one cluster A over one j cluster
     constexpr int RX = R > 1 ? 1 : 0;         // the lane-by-lane copies exist (R > 1)
     constexpr paireval::Visc VISC = PAPER ? paireval::Visc::paper : paireval::Visc::dissipative;
     const paireval::Params<T> prm = {T(s.alpha_W), T(s.etacut2), T(s.alpha_Pi), T(s.beta_Pi),
@@ -461,9 +474,9 @@ namespace pairkernel {
     // integer counts would need a 64-bit integer select, which SSE2 lacks, so the
     // baseline loop would not be vectorised
     // viscous heating: an unconditional FP sum (masked lanes add exact zeros: gg = 0).
-    // The three sums are kept per lane, not as simd reductions: GCC reduces those
-    // across the lanes after every pass, in scalar adds (a fifth of the AVX-512 float
-    // loop's time)
+    // The three sums are kept per lane and summed over the lanes once, at the end: as
+    // simd reductions they would be summed in scalar adds after every pass
+    // (doc/performance.md section 5)
     alignas(64) double lsum[3][P];    // cut, kernel, visc
     for (int k = 0; k < 3; ++k)
       for (int l = 0; l < P; ++l) lsum[k][l] = 0.0;
@@ -475,7 +488,7 @@ namespace pairkernel {
     alignas(64) double jxp[3][RX ? P : 1];
     alignas(64) double jt[RX ? NA : 1][RX ? P : 1];
     // MIX: the j sums other than the force and the virial (drho, du, L: NJQ of them)
-    // summed in float over the passes of one j cluster (at most W terms a lane), then
+    // summed in float over the passes of one j cluster (at most LANES terms a lane), then
     // added to the double sums once per cluster pair. The force stays double pair by
     // pair, so that j gets exactly minus what i gets.
     constexpr int NJQ = AV - ADRHO;
@@ -484,8 +497,8 @@ namespace pairkernel {
     using TQ = std::conditional_t<MIX, T, double>;
 
     for (int A = lo; A < hi; ++A) {
-      const double *__restrict pa = s.cdata + (std::size_t) A * NF * W;
-      const T *__restrict pat = tdata + (std::size_t) A * NF * W;
+      const double *__restrict pa = s.cdata + (std::size_t) A * NF * LANES;
+      const T *__restrict pat = tdata + (std::size_t) A * NF * LANES;
       const double *cutsqa = s.cutsq[s.ctype[A]];
       const int qb = s.first[A], qe = s.first[A + 1];
       const int na = s.nvalid[A];
@@ -510,9 +523,9 @@ namespace pairkernel {
 
       for (int q = qb; q < qe; ++q) {
         const int B = s.jc[q];
-        const double *__restrict pb = s.cdata + (std::size_t) B * NF * W;
-        const T *__restrict pbt = tdata + (std::size_t) B * NF * W;
-        double *__restrict ab = acc + (std::size_t) B * NACC * W;
+        const double *__restrict pb = s.cdata + (std::size_t) B * NF * LANES;
+        const T *__restrict pbt = tdata + (std::size_t) B * NF * LANES;
+        double *__restrict ab = acc + (std::size_t) B * NACC * LANES;
         if constexpr (R > 1)
           if (q + 1 < qe) prefetch_j(s, tdata, s.jc[q + 1]);
         const bool ghost = B >= s.nclocal;
@@ -525,7 +538,7 @@ namespace pairkernel {
         // j field f of lane l: jsrc[f * P + l]; coordinate k: jx[k * P + l]; j sum k:
         // jdst[k * P + l]
         const T *__restrict jsrc = R > 1 ? &jexp[0][0] : pbt;
-        const double *__restrict jx = R > 1 ? &jxp[0][0] : pb + X * W;
+        const double *__restrict jx = R > 1 ? &jxp[0][0] : pb + X * LANES;
         double *__restrict jdst = R > 1 ? &jt[0][0] : ab;
         // j sum k in [ADRHO, AV): jqdst[(k - ADRHO) * P + l] (MIX: jtq; otherwise jdst's)
         TQ *__restrict jqdst;
@@ -546,7 +559,7 @@ namespace pairkernel {
             continue;
           const int a = R * p;    // the pass's first i atom
           const T *__restrict isrc = R > 1 ? &iexp[p][0][0] : pat + a;
-          const double *__restrict ix = R > 1 ? &ixp[p][0][0] : pa + X * W + a;
+          const double *__restrict ix = R > 1 ? &ixp[p][0][0] : pa + X * LANES + a;
           // i sum k in [ADRHO, AV): ibq[(k - ADRHO) * P + l] (MIX: iaq; otherwise ia's)
           TQ *__restrict ibq;
           if constexpr (MIX) {
@@ -566,7 +579,7 @@ namespace pairkernel {
         if constexpr (MIX)
           if ((q - qb) % QFLUSH == QFLUSH - 1 || q == qe - 1) flush_i<R, T>(qrun, ia, iaq);
       }
-      reduce_i<MIX, R, NA>(acc + (std::size_t) A * NACC * W, pa, na, ia);
+      reduce_i<MIX, R, NA>(acc + (std::size_t) A * NACC * LANES, pa, na, ia);
     }
     double sum[3] = {0.0, 0.0, 0.0};
     for (int k = 0; k < 3; ++k)
@@ -576,7 +589,7 @@ namespace pairkernel {
     cnt.visc += sum[2];
   }
 
-}    // namespace pairkernel
+}    // namespace pairloop
 }    // namespace asphtribo
 
 #endif

@@ -24,8 +24,9 @@ include(GoogleTest)
 get_filename_component(ASPHTRIBO_MATH_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../../src/ASPH-TRIBO ABSOLUTE)
 
 # the pair loop and its cluster list are LAMMPS-free too (test_cluster_loop.cpp); the
-# loop's file needs the package's -fno-trapping-math (pair_asph_cluster.cpp, CMakeLists.txt)
-set(_loop_src ${ASPHTRIBO_MATH_INCLUDE}/pair_asph_cluster.cpp)
+# loop's files need the package's -fno-trapping-math (CMakeLists.txt)
+set(_loop_src ${ASPHTRIBO_MATH_INCLUDE}/pair_asph_cluster.cpp
+              ${ASPHTRIBO_MATH_INCLUDE}/pair_asph_dispatch.cpp)
 add_executable(test_asph_math test_kernel.cpp test_tensor.cpp test_vexp.cpp
                test_pair_eval.cpp test_atom_math.cpp test_cluster_loop.cpp ${_loop_src})
 set_source_files_properties(${_loop_src} TARGET_DIRECTORY test_asph_math

@@ -8,6 +8,7 @@
 #include "asph_pair_reference.h"
 #include "asph_pair_math.h"
 #include "pair_asph_cluster.h"
+#include "pair_asph_dispatch.h"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +20,7 @@
 #include <vector>
 
 namespace am = asphtribo::math;
-namespace pk = asphtribo::pairkernel;
+namespace pk = asphtribo::pairloop;
 using am::Mat3;
 using am::Vec3;
 
@@ -126,10 +127,10 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial, bool mix
   pk::ClusterList cl;
   cl.build(xp.data(), type.data(), a.n, a.n, typeflag, interact, cutp, 0.0, 1);
 
-  std::vector<double> cdata((std::size_t) cl.nclus * pk::NF * pk::W);
+  std::vector<double> cdata((std::size_t) cl.nclus * pk::NF * pk::LANES);
   std::vector<float> cdataf(cdata.size());
   for (int c = 0; c < cl.nclus; ++c) {
-    double *blk = &cdata[(std::size_t) c * pk::NF * pk::W];
+    double *blk = &cdata[(std::size_t) c * pk::NF * pk::LANES];
     pk::pack_cluster(cl, c, blk, [&](double *b, int l, int i) {
       const double p = am::eos_pressure(H_CR, a.rho[i], a.u[i]);
       double sr[6];
@@ -139,18 +140,24 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial, bool mix
                     am::eos_sound_speed(H_CR, a.rho[i], p), a.rho[i], a.m[i]);
       return &a.x[3 * i];
     });
-    pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::W]);
+    pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::LANES]);
   }
-  const pk::Setup s = cl.setup(kp.alpha_W, kp.eta_cut, A_PI, B_PI, EPS, cdata.data(),
-                               cdataf.data(), cutsq);
-  std::vector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::W, 0.0);
+  const pk::Setup s = pk::loop_setup(pk::loop_model(kp.alpha_W, kp.eta_cut, A_PI, B_PI, EPS), cl,
+                                     cdata.data(), cdataf.data(), cutsq);
+  std::vector<double> acc((std::size_t) cl.nclus * pk::NACC * pk::LANES, 0.0);
   pk::Counts cnt = {0.0, 0.0, 0.0};
-  pk::run_cluster_loop(loop_id, 1, paper, virial, mixed, s, 0, cl.nclocal, acc.data(), cnt);
+  pk::LoopVariant variant;
+  variant.isa = loop_id;
+  variant.newton = true;
+  variant.paper = paper;
+  variant.virial = virial;
+  variant.mixed = mixed;
+  pk::run_cluster_loop(variant, s, 0, cl.nclocal, acc.data(), cnt);
 
   Rates r(a.n);
   for (int c = 0; c < cl.nclus; ++c)
     for (int l = 0; l < cl.nvalid[c]; ++l) {
-      const int i = cl.perm[(std::size_t) c * pk::W + l];
+      const int i = cl.perm[(std::size_t) c * pk::LANES + l];
       for (int d = 0; d < 3; ++d) r.f[3 * i + d] = acc[pk::acc_at(c, pk::AF + d, l)];
       r.drho[i] = acc[pk::acc_at(c, pk::ADRHO, l)];
       r.du[i] = acc[pk::acc_at(c, pk::ADU, l)];
