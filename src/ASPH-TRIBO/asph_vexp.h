@@ -1,12 +1,12 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   ASPH-TRIBO: exp(x) for x <= 0, written so that GCC vectorises it.
+   ASPH-TRIBO: exp(x) for x <= 0, in operations that vectorise (no calls, no branches).
 
    The pair kernel needs two exps per pair. glibc's vector exp (libmvec) is only
    used under -ffast-math, and a call to the scalar exp stops a loop from being
    vectorised, so the kernel uses this one: x = k ln2 + r with |r| <= ln2/2, exp(r)
    by its Taylor polynomial of degree 13 (remainder < 5e-18 relative) in Estrin's
-   scheme (6 levels, not Horner's 13: the pair loop's longest dependency chain; the
-   baseline loop 1.2x faster, AVX-512 the same), 2^k made by
+   scheme (6 levels, not Horner's 13: a shorter longest dependency chain for the pair
+   loop; its gain: doc/performance.md section 5), 2^k made by
    putting k + 1023 into the exponent field (no branches, no int conversion: the
    magic constant 1.5 * 2^52 leaves k + 1023 in the low mantissa bits).
    Inputs below -708 are clamped to -708 (exp(-708) = 3.3e-308, the kernel is then
