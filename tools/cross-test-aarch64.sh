@@ -23,11 +23,13 @@ gt=/usr/src/googletest/googletest
 [ -f "$work/gtest_main.o" ] || $cxx -I"$gt/include" -I"$gt" -c "$gt/src/gtest_main.cc" -o "$work/gtest_main.o"
 # the pair loop's file with the package's flags for it (-O3 -fno-trapping-math): its
 # generic loop, vectorised by the compiler for the target (NEON here)
-$cxx -O3 -fno-trapping-math -Isrc/ASPH-TRIBO -c src/ASPH-TRIBO/pair_asph_cluster.cpp \
-  -o "$work/pair_asph_cluster.o"
+for f in pair_asph_cluster pair_asph_dispatch; do
+  $cxx -O3 -fno-trapping-math -Isrc/ASPH-TRIBO -c src/ASPH-TRIBO/$f.cpp -o "$work/$f.o"
+done
 $cxx -I"$gt/include" -Isrc/ASPH-TRIBO -I/usr/include/eigen3 \
   unittest/math/test_kernel.cpp unittest/math/test_tensor.cpp unittest/math/test_vexp.cpp \
-  unittest/math/test_pair_eval.cpp unittest/math/test_cluster_loop.cpp "$work/pair_asph_cluster.o" \
+  unittest/math/test_pair_eval.cpp unittest/math/test_cluster_loop.cpp unittest/math/test_atom_math.cpp \
+  "$work/pair_asph_cluster.o" "$work/pair_asph_dispatch.o" \
   "$work/gtest-all.o" "$work/gtest_main.o" -static -pthread -o "$work/test_asph_math"
 file "$work/test_asph_math" | sed 's/, BuildID.*//'
 qemu-aarch64 "$work/test_asph_math" "$@"
