@@ -134,7 +134,9 @@ def test_periodic_shear_ranks(tmp_path, tilt, np_, newton):
     assert np.abs(x - x1).max() < 1e-10, np.abs(x - x1).max()
 
 
-AFFINE = r'''
+# the child scripts' periodic 12^3 block with a stress-free pair (u = 0, shear 0, no
+# viscosity), up to its pair_coeff
+PERIODIC_BLOCK = r'''
 import json, numpy as np, asphtribo
 from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
 lmp = asphtribo.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
@@ -150,7 +152,10 @@ create_atoms 1 box
 mass 1 1.061
 asph_shape all 0.8 0.8 0.8 0 0 0 rho 1.061 u 0
 pair_style asph shear 0 alpha_Pi 0 beta_Pi 0
-pair_coeff 1 1 4.5
+'''
+
+
+AFFINE = PERIODIC_BLOCK + r'''pair_coeff 1 1 4.5
 neigh_modify every 1 delay 0 check yes
 fix int all asph G fixed
 timestep 0.001""")
@@ -193,22 +198,7 @@ def test_affine_velocity_gradient_periodic(tmp_path):
 # (fix deform remap v with the box rate of the flow): every atom, the layers next to
 # the boundary included, must give the analytic answer. No force acts (u = 0 at the
 # start, shear 0, no viscosity; a uniform S and p give no force on a lattice).
-RATES = r'''
-import json, numpy as np, asphtribo
-lmp = asphtribo.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-lmp.commands_string("""units micro
-atom_style asph
-atom_modify map array
-boundary p p p
-comm_modify vel yes
-lattice sc 1.0
-region box prism 0 12 0 12 0 12 0 0 0
-create_box 1 box
-create_atoms 1 box
-mass 1 1.061
-asph_shape all 0.8 0.8 0.8 0 0 0 rho 1.061 u 0
-pair_style asph shear 0 alpha_Pi 0 beta_Pi 0
-pair_coeff 1 1 {cut}
+RATES = PERIODIC_BLOCK + r'''pair_coeff 1 1 {cut}
 neigh_modify every 1 delay 0 check yes
 fix int all asph
 timestep {dt}""")
