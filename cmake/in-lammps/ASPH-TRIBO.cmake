@@ -60,7 +60,8 @@ if(NOT BUILD_OMP)
 endif()
 # the vectorised pair loop: GCC if-converts (so vectorises) its masked lanes only if FP
 # operations may be speculated (LAMMPS enables no FP traps; results are unchanged)
-set_property(SOURCE ${_asph_sources}/pair_asph_cluster.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-trapping-math)
+set_property(SOURCE ${_asph_sources}/pair_asph_cluster.cpp ${_asph_sources}/pair_asph_dispatch.cpp
+             APPEND PROPERTY COMPILE_OPTIONS -fno-trapping-math)
 
 # material files (pair_style asph file NAME): after LAMMPS' own search (the name as
 # given, $LAMMPS_POTENTIALS), $ASPHTRIBO_POTENTIALS, then LAMMPS' installed
