@@ -75,16 +75,27 @@ def test_help_lists_the_package_and_its_styles():
         assert not missing, "%s lacks %s" % (kind, missing)
 
 
+def _package_binary():
+    """where the package's code is: lmp itself (static LAMMPS), or the liblammps it
+    links (shared LAMMPS)"""
+    ldd = subprocess.run(["ldd", LMP_ASPH], capture_output=True, text=True, timeout=60)
+    for line in ldd.stdout.splitlines():
+        if line.split() and line.split()[0].startswith("liblammps") and "=>" in line:
+            return line.split("=>")[1].split()[0]
+    return LMP_ASPH
+
+
 def test_no_loader_code_is_compiled_in():
-    nm = subprocess.run(["nm", "-C", LMP_ASPH], capture_output=True, text=True, timeout=120)
+    binary = _package_binary()
+    nm = subprocess.run(["nm", "-C", binary], capture_output=True, text=True, timeout=120)
     if nm.returncode != 0 or not nm.stdout:
-        nm = subprocess.run(["nm", "-C", "-D", LMP_ASPH], capture_output=True, text=True,
+        nm = subprocess.run(["nm", "-C", "-D", binary], capture_output=True, text=True,
                             timeout=120)
     syms = nm.stdout
-    assert "PairASPH::compute" in syms, "nm sees no package code in " + LMP_ASPH
+    assert "PairASPH::compute" in syms, "nm sees no package code in " + binary
     for name in ("lammpsplugin_init", "asphtribo::register_styles",
                  "asphtribo::install_post_create_hook", "CommandPluginShim"):
-        assert name not in syms, name + " is compiled into " + LMP_ASPH
+        assert name not in syms, name + " is compiled into " + binary
 
 
 def test_plugin_command_is_lammps_own():
