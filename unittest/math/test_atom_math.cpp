@@ -1,7 +1,9 @@
 // Unit tests of the scalar per-atom math (asph_atom_math.h) that fix asph and pair_style
 // asph's stress rate use, against the Eigen forms of asph_math.h, the reference. dG/dt and
-// the Jaumann rate keep Eigen's order of operations, so they must agree to the last bit;
-// the shortest axis is a different algorithm (closed-form cubic against Eigen's iterative
+// the Jaumann rate keep Eigen's order of operations, so they must agree to the last bit
+// where the compiler fuses no multiply-add (x86-64's default target); where it may
+// (__FP_FAST_FMA: aarch64, x86-64 with FMA), the two fuse different products and agree
+// to round-off of the terms. The shortest axis is a different algorithm (closed-form cubic against Eigen's iterative
 // solver) and agrees to round-off. Each test states the bug it catches.
 
 #include "asph_atom_math.h"
@@ -39,11 +41,23 @@ Mat3 random_G()
                  uni(-180, 180));
 }
 
+// out equals ref to the last bit, or, where multiply-adds may be fused, to round-off of
+// the terms' scale
+void expect_same(double out, double ref, double scale, int n, int k)
+{
+#ifdef __FP_FAST_FMA
+  EXPECT_LE(std::fabs(out - ref), 1e-14 * scale) << "sample " << n << " entry " << k;
+#else
+  (void) scale;
+  EXPECT_EQ(out, ref) << "sample " << n << " entry " << k;
+#endif
+}
+
 }    // namespace
 
 // catches a changed term, sign or index of eq. 4-6, or a changed order of the sums (which
 // would move fix asph's results off their reference logs in the last bits)
-TEST(AtomMath, DGdtEqualsEigenBitwise)
+TEST(AtomMath, DGdtEqualsEigen)
 {
   for (int n = 0; n < 2000; ++n) {
     const Mat3 G = random_G(), L = random_matrix(n % 2 ? 1.0 : 1e-3);
@@ -52,12 +66,12 @@ TEST(AtomMath, DGdtEqualsEigenBitwise)
     store_mat9(L, l);
     store_mat9(dGdt(G, L), ref);
     at::dGdt(g, l, out);
-    for (int k = 0; k < 9; ++k) ASSERT_EQ(out[k], ref[k]) << "sample " << n << " entry " << k;
+    for (int k = 0; k < 9; ++k) expect_same(out[k], ref[k], G.norm() * L.norm(), n, k);
   }
 }
 
 // catches a changed term or sign of eq. 14-16 (the deviator, the spin terms, Voigt order)
-TEST(AtomMath, JaumannEqualsEigenBitwise)
+TEST(AtomMath, JaumannEqualsEigen)
 {
   for (int n = 0; n < 2000; ++n) {
     const Mat3 L = random_matrix(1.0), A = random_matrix(3.0);
@@ -68,7 +82,7 @@ TEST(AtomMath, JaumannEqualsEigenBitwise)
     store_mat9(L, l);
     store_sym6(jaumann_dSdt(load_sym6(s), L, mu), ref);
     at::jaumann_dSdt(s, l, mu, out);
-    for (int k = 0; k < 6; ++k) ASSERT_EQ(out[k], ref[k]) << "sample " << n << " entry " << k;
+    for (int k = 0; k < 6; ++k) expect_same(out[k], ref[k], (S.norm() + mu) * L.norm(), n, k);
   }
 }
 

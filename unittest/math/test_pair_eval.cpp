@@ -150,10 +150,13 @@ template <typename T, pe::Visc VISC> void compare_pairs(double tol)
       expect_near_scaled(j.m * Ag[d], fi[d], j.m * sAg, tol, "dv_i/dt", n);
       expect_near_scaled(-i.m * Ag[d], fj[d], i.m * sAg, tol, "dv_j/dt", n);
     }
-    const double sv = vij.cwiseAbs().dot(k.gradW.cwiseAbs());
+    // v_ij's scale is |v_i| + |v_j|: the evaluator takes v_i and v_j rounded to T, and
+    // their difference loses what the rounding left where they nearly cancel
+    const Vec3 vabs = i.v.cwiseAbs() + j.v.cwiseAbs();
+    const double sv = vabs.dot(k.gradW.cwiseAbs());
     expect_near_scaled(j.m * t.vg, am::pair_drho(j.m, vij, k.gradW), j.m * sv, tol, "drho_i/dt", n);
     expect_near_scaled(i.m * t.vg, am::pair_drho(i.m, vij, k.gradW), i.m * sv, tol, "drho_j/dt", n);
-    const double svAg = (vij.cwiseAbs().transpose() * Aabs * k.gradW.cwiseAbs())(0);
+    const double svAg = (vabs.transpose() * Aabs * k.gradW.cwiseAbs())(0);
     expect_near_scaled(T(-0.5) * T(j.m) * t.vAg, am::pair_du(j.m, vij, A, k.gradW), 0.5 * j.m * svAg,
                        tol, "du_i/dt", n);
     expect_near_scaled(T(-0.5) * T(i.m) * t.vAg, am::pair_du(i.m, vij, A, k.gradW), 0.5 * i.m * svAg,
@@ -162,7 +165,7 @@ template <typename T, pe::Visc VISC> void compare_pairs(double tol)
     const Mat3 Lj = am::pair_velgrad(i.m, i.rho, vij, k.gradW);
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
-        const double s = std::fabs(vij[a]) * sg;
+        const double s = vabs[a] * sg;
         expect_near_scaled(-(j.m / j.rho) * t.v[a] * t.g[b], Li(a, b), j.m / j.rho * s, tol, "L_i", n);
         expect_near_scaled(-(i.m / i.rho) * t.v[a] * t.g[b], Lj(a, b), i.m / i.rho * s, tol, "L_j", n);
       }
