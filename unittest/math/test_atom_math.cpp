@@ -3,8 +3,9 @@
 // the Jaumann rate keep Eigen's order of operations, so they must agree to the last bit
 // where the compiler fuses no multiply-add (x86-64's default target); where it may
 // (__FP_FAST_FMA: aarch64, x86-64 with FMA), the two fuse different products and agree
-// to round-off of the terms. The shortest axis is a different algorithm (closed-form cubic against Eigen's iterative
-// solver) and agrees to round-off. Each test states the bug it catches.
+// to round-off of the terms. The shortest axis is a different algorithm (cyclic Jacobi
+// rotations against Eigen's solver) and agrees to round-off. Each test states the bug it
+// catches.
 
 #include "asph_atom_math.h"
 #include "asph_math.h"
@@ -86,8 +87,8 @@ TEST(AtomMath, JaumannEqualsEigen)
   }
 }
 
-// catches a wrong root of the cubic (the smallest or middle eigenvalue instead of the
-// largest), a lost factor of the closed form, or NaN from acos of a rounded-off |r| > 1
+// catches the wrong eigenvalue (the smallest or middle one instead of the largest), a
+// rotation that does not converge, or a lost symmetrisation of G
 TEST(AtomMath, ShortestAxisMatchesEigenSolver)
 {
   for (int n = 0; n < 5000; ++n) {
