@@ -13,9 +13,11 @@ paper's smooth contact; each run is one ``lmp_asph -in examples/<ex>/in.<ex>`` i
   G33 = 0.1 run; the six orientations of G33 = 0.05 Fig. 4a;
 * sinusoidal contacts (``examples/sinusoidal``, its shipped data files, the example's
   load) with the contact layer as the band the interface spans (``layer band``) and
-  G33 = 0.05 (the paper's Fig. 5 shape): N_am = 3 at several N_wl (Fig. 5c), N_am = 0..
-  at N_wl = 12 (Fig. 5d), the N_am = 3, N_wl = 12 run shared. Without the ``layer``
-  switch in examples/common/settings.in they are reported as not available.
+  G33 = 0.05 (the paper's Fig. 5 shape): N_am = 3 at several N_wl (Fig. 5c); N_am = 0..
+  at N_wl = 40, the paper's wavelength, on the 8 x 40 footprint in ``precision mixed``
+  (Fig. 5d, full mode), or at N_wl = 12 sharing 5c's N_am = 3 run (quick mode). Without
+  the ``layer`` switch in examples/common/settings.in they are reported as not
+  available.
 
 A run whose complete log (``Total wall time``) is already in ``DIR/runs`` is reused,
 not run again (``--force`` runs it anyway); log names carry every parameter, so a
@@ -23,7 +25,9 @@ quick and a full run never share a log. Statistics are those of ``asph-analyze
 friction`` (steady window: the last 80 % of the sliding distance).
 
 "Within 10 %": |ours - paper| <= 0.1 |paper|; where the paper says curves coincide or
-change very little (paper value 0), ours (a relative difference) <= 0.1.
+change very little (paper value 0), ours (a relative difference) <= 0.1. The rows that
+miss the paper's number carry a note saying where doc/results.md explains why
+(MISSES). Every mu axis starts at 0, as the paper's do.
 """
 
 import csv
@@ -56,14 +60,23 @@ ORIENTATIONS = [(0, 0, -30), (0, 0, 30), (0, 0, -60), (0, 0, 60), (-45, -45, -45
                 (45, 45, 45)]
 FIGURES = ["2a", "2b", "3a", "3b", "4a", "4b", "5c", "5d"]
 MODES = {
-    # sliding time (us) of the smooth and sinusoidal runs, and the cases
+    # sliding time (us) of the smooth and sinusoidal runs, and the cases; Fig. 5d's
+    # series: its wavelength, sliding time and pair precision (None: the example's)
     "quick": {"slide": 0.05, "slide_sin": 0.05, "loads": [142, 284, 2276],
               "orientations": [(0, 0, 30), (0, 0, -60), (45, 45, 45)],
-              "n_wl": [6, 12], "n_am": [0, 1, 3]},
+              "n_wl": [6, 12], "n_am": [0, 1, 3], "wl_5d": 12, "slide_5d": 0.05,
+              "precision_5d": None},
     "full": {"slide": 0.2, "slide_sin": 0.1, "loads": [l for _, l in LOADS],
              "orientations": ORIENTATIONS, "n_wl": [4, 6, 8, 12, 24],
-             "n_am": [0, 1, 2, 3, 4]},
+             "n_am": [0, 1, 2, 3, 5, 7, 9], "wl_5d": 40, "slide_5d": 0.06,
+             "precision_5d": "mixed"},
 }
+# the summary rows that miss the paper's number: (figure, start of the quantity), and
+# the note that says where doc/results.md explains why
+WHY = "why: doc/results.md, The three figures that miss"
+MISSES = {("2a", "stick time / slip time"): WHY,
+          ("3b", "change of mean mu 5 -> 80 uN"): WHY,
+          ("5d", "mean mu against N_am"): WHY}
 LOAD = 284               # the paper's 10 uN per particle on examples/smooth
 GCOLS = ["c_gm[1]", "c_gm[4]", "c_gm[6]", "c_gm[2]", "c_gm[3]", "c_gm[5]"]
 GNAMES = ["G11", "G22", "G33", "G12", "G13", "G23"]
@@ -101,10 +114,13 @@ def smooth_case(slide, G33=0.1, load=LOAD, orient=(0, 0, 0), gmean=False):
     return Case(name, "smooth", "smooth-small", var)
 
 
-def sin_case(slide, n_am, n_wl):
+def sin_case(slide, n_am, n_wl, precision=None):
     name = "sin-am%d-wl%d-band-s%g" % (n_am, n_wl, slide)
     var = {"reading": "paper-numbers", "layer": "band", "N_am": n_am, "N_wl": n_wl,
            "G33": 0.05, "slide": slide, "rsteps": 0}
+    if precision:
+        var["precision"] = precision
+        name += "-" + precision
     return Case(name, "sinusoidal", "sinusoidal-am%d-wl%d" % (n_am, n_wl), var)
 
 
@@ -127,7 +143,9 @@ def plan(mode, figures, examples):
     have = lambda a, w: os.path.exists(os.path.join(sdir, "sinusoidal-am%d-wl%d.data"
                                                     % (a, w)))
     out["5c"] = [get(sin_case(ss, 3, w)) for w in m["n_wl"] if have(3, w)]
-    out["5d"] = [get(sin_case(ss, a, 12)) for a in m["n_am"] if have(a, 12)]
+    w = m["wl_5d"]
+    out["5d"] = [get(sin_case(m["slide_5d"], a, w, m["precision_5d"]))
+                 for a in m["n_am"] if have(a, w)]
     return {f: out[f] for f in figures}
 
 
@@ -280,7 +298,9 @@ class Row:
         ours = fmt_short(self.ours) if num else str(self.ours)
         w = within(self.ours, self.paper if not isinstance(self.paper, str) else
                    (0.0 if self.paper.startswith(("0 ", "0(")) else None)) if num else "-"
-        return [self.fig, self.quantity, paper, ours, w]
+        note = self.note or next((v for (f, q), v in MISSES.items()
+                                  if f == self.fig and self.quantity.startswith(q)), "")
+        return [self.fig, self.quantity, paper, ours, w, note]
 
 
 # ---------------------------------------------------------------------------- figures
@@ -292,6 +312,11 @@ def _save(fig, path):
 
 def _paper_cell(p):
     return p if isinstance(p, str) else fmt_short(p)
+
+
+def _mu_from_zero(ax):
+    """A mu axis from 0, as the paper's (the top as plotted)."""
+    ax.set_ylim(0, ax.get_ylim()[1])
 
 
 def _write_table(path, rows):
@@ -417,6 +442,7 @@ def fig_3b(cases, out):
             label="paper 0.1379 -> 0.1341")
     ax.set_xlabel("the paper's load (uN, on 9000 particles)")
     ax.set_ylabel("mean friction coefficient")
+    _mu_from_zero(ax)
     ax.set_title("Fig. 3b: mean mu against load")
     ax.grid(alpha=0.3)
     ax.legend()
@@ -501,6 +527,7 @@ def fig_5c(cases, out):
     ax.axhline(PAPER["sin3_max"], color="k", ls=":", lw=1, label="paper max 0.689")
     ax.set_xlabel("N_wl (wavelength / |l_b|)")
     ax.set_ylabel("friction coefficient")
+    _mu_from_zero(ax)
     ax.set_title("Fig. 5c: mu against the wavelength, N_am = 3 (layer band)")
     ax.grid(alpha=0.3)
     ax.legend()
@@ -514,6 +541,7 @@ def fig_5c(cases, out):
 
 def fig_5d(cases, out):
     st = _sin_stats(cases)
+    wl = ", ".join(sorted({"%d" % w for _, w, _ in st}))
     am = np.array([a for a, _, _ in st], float)
     mean = np.array([m["mean"] for _, _, m in st])
     table = [["N_am = %d, N_wl = %d" % (a, w), "mu %s" % k, m[k], "-"]
@@ -526,7 +554,7 @@ def fig_5d(cases, out):
     _write_table(os.path.join(out, "fig5d.csv"), table)
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 6))
-    ax.plot(am, mean, "o", ms=7, label="ours, mean mu (N_wl = 12)")
+    ax.plot(am, mean, "o", ms=7, label="ours, mean mu (N_wl = %s)" % wl)
     xx = np.linspace(0, max(4, am.max()), 20)
     if fit:
         ax.plot(xx, fit["slope"] * xx + fit["intercept"], "-", lw=1.2,
@@ -536,14 +564,15 @@ def fig_5d(cases, out):
             label="paper 0.163 + 0.139 N_am (N_wl = 40)")
     ax.set_xlabel("N_am (amplitude / |l_c|)")
     ax.set_ylabel("mean friction coefficient")
-    ax.set_title("Fig. 5d: mean mu against the amplitude (layer band)")
+    _mu_from_zero(ax)
+    ax.set_title("Fig. 5d: mean mu against the amplitude, N_wl = %s (layer band)" % wl)
     ax.grid(alpha=0.3)
     ax.legend()
     _save(fig, os.path.join(out, "fig5d.png"))
     if not fit:
         return [Row("5d", "fit of mean mu against N_am", "linear", "fewer than 2 runs")]
-    return [Row("5d", "mean mu against N_am (N_wl = 12): intercept", PAPER["sin_intercept"],
-                fit["intercept"]),
+    return [Row("5d", "mean mu against N_am (N_wl = %s): intercept" % wl,
+                PAPER["sin_intercept"], fit["intercept"]),
             Row("5d", "slope per N_am (paper: (0.579 - 0.163)/3)", PAPER["sin_slope"],
                 fit["slope"]),
             Row("5d", "r^2 of the linear fit", 1.0, fit["r2"])]
@@ -575,7 +604,7 @@ def make_figures(mode="quick", out="figures", figures=None, np_=2, mpirun="mpiru
                  lmp=None, examples=None, pot=None, force=False, timeout=3600,
                  dry_run=False, say=print):
     """Run the cases of `figures` (default all) and write the figures, their tables and
-    the summary into `out`; returns the summary rows (lists of 5 strings)."""
+    the summary into `out`; returns the summary rows (lists of 6 strings)."""
     figures = figures or FIGURES
     examples = find_examples(examples)
     out = os.path.abspath(out)
@@ -609,28 +638,28 @@ def make_figures(mode="quick", out="figures", figures=None, np_=2, mpirun="mpiru
     rows = []
     for f in FIGURES:
         if f not in figs:
-            rows += [[f, q, _paper_cell(p), "not run (--only)", "-"]
+            rows += [[f, q, _paper_cell(p), "not run (--only)", "-", ""]
                      for q, p in PLACEHOLDER[f]]
             continue
         bad = [c for c in figs[f] if not c.ok]
         if bad or not figs[f]:
             why = bad[0].error if bad else "no data files"
             rows += [[f, q, _paper_cell(p),
-                      "not available (%s)" % why, "-"] for q, p in PLACEHOLDER[f]]
+                      "not available (%s)" % why, "-", ""] for q, p in PLACEHOLDER[f]]
             continue
         try:
             rows += [r.cells() for r in MAKERS[f](figs[f], out)]
         except (KeyError, ValueError, IndexError, analysis.AnalysisError) as e:
             say("asph-figures: Fig. %s: %s: %s" % (f, type(e).__name__, e))
             rows += [[f, q, _paper_cell(p),
-                      "not available (%s: %s)" % (type(e).__name__, e), "-"]
+                      "not available (%s: %s)" % (type(e).__name__, e), "-", ""]
                      for q, p in PLACEHOLDER[f]]
     write_summary(out, rows, mode, cases, wall)
     return rows
 
 
 def summary_markdown(rows):
-    head = ["figure", "quantity", "paper", "ours", "within 10 %"]
+    head = ["figure", "quantity", "paper", "ours", "within 10 %", "note"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
     return "\n".join(lines)
@@ -639,7 +668,7 @@ def summary_markdown(rows):
 def write_summary(out, rows, mode, cases, wall):
     with open(os.path.join(out, "summary.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["figure", "quantity", "paper", "ours", "within_10_percent"])
+        w.writerow(["figure", "quantity", "paper", "ours", "within_10_percent", "note"])
         w.writerows(rows)
     with open(os.path.join(out, "summary.md"), "w") as f:
         f.write("# The paper's figures: ours beside the paper's (%s mode)\n\n" % mode)

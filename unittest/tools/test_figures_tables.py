@@ -1,10 +1,12 @@
 """asph-figures' logic without LAMMPS, on the recorded logs of examples/: the full
 mode's cases are given the shipped logs of the same runs (the readings study's
 paper-numbers logs for the smooth contact, examples/orientations' for Fig. 4a,
-examples/sinusoidal's band logs for Fig. 5), which the tool reuses as complete logs.
+examples/sinusoidal's band logs for Fig. 5: N_wl = 12 and others for 5c, N_wl = 40 for
+5d), which the tool reuses as complete logs.
 Checked: each figure's table holds the logs' statistics, the fits are the least-squares
 lines, the coincidence and G-change ratios are those of the series, the summary's
-"within 10 %" column follows its rule, and a failing run's error reaches the summary."""
+"within 10 %" column follows its rule, the rows that miss point to their explanation,
+every mu axis starts at 0, and a failing run's error reaches the summary."""
 
 import csv
 import math
@@ -31,6 +33,9 @@ MU, FFRI, FNOR = "c_fric[3]", "c_fric[1]", "c_fric[2]"
 def recorded_log(case):
     """The shipped log of the run `case` stands for."""
     v = case.var
+    if case.example == "sinusoidal" and v["N_wl"] == 40:
+        return os.path.join(EX, "sinusoidal", "log.25Dec26.sinusoidal-pn-band-am%d-wl40.g++.1"
+                            % v["N_am"])
     if case.example == "sinusoidal":
         return os.path.join(EX, "sinusoidal", "log.20Dec26.sinusoidal-pn-band-am%d-wl%d.g++.2"
                             % (v["N_am"], v["N_wl"]))
@@ -93,7 +98,10 @@ def least_squares(x, y):
 
 def test_every_figure_has_its_cases(figs):
     n = {f: len(c) for f, c in figs.items()}
-    assert n == {"2a": 2, "2b": 2, "3a": 2, "3b": 5, "4a": 6, "4b": 2, "5c": 5, "5d": 5}, n
+    assert n == {"2a": 2, "2b": 2, "3a": 2, "3b": 5, "4a": 6, "4b": 2, "5c": 5, "5d": 7}, n
+    # Fig. 5d at the paper's wavelength, N_am = 0-9, the runs of the reference logs
+    assert [(c.var["N_am"], c.var["N_wl"], c.var["slide"], c.var["precision"])
+            for c in figs["5d"]] == [(a, 40, 0.06, "mixed") for a in (0, 1, 2, 3, 5, 7, 9)]
     for cases in figs.values():
         assert all(os.path.exists(c.log) for c in cases)
 
@@ -164,7 +172,7 @@ def test_fits_are_the_least_squares_lines(figs, made):
     assert row(rows["3b"], "mean mu at 5 uN").ours == y[0]
 
     am = np.array([c.var["N_am"] for c in figs["5d"]], float)
-    assert am.tolist() == [0, 1, 2, 3, 4]
+    assert am.tolist() == [0, 1, 2, 3, 5, 7, 9]
     y = np.array([steady(c.log)["mu"]["mean"] for c in figs["5d"]])
     slope, intercept, r2 = least_squares(am, y)
     assert math.isclose(row(rows["5d"], "slope").ours, slope, rel_tol=1e-9)
@@ -203,6 +211,36 @@ def test_within_10_percent_column(made):
     assert {"yes", "no", "-"} <= set(seen), seen     # the rows test every branch
 
 
+def test_the_rows_that_miss_point_to_their_explanation(made):
+    """The stick/slip ratio, the load trend and the 5d intercept carry the note that
+    names the section of doc/results.md explaining them; that section exists; no
+    other row has a note."""
+    rows, _ = made
+    noted = {(f, r.quantity.split(" (")[0].split(":")[0]) for f in F.FIGURES
+             for r in rows[f] if r.cells()[5]}
+    assert noted == {("2a", "stick time / slip time"), ("3b", "change of mean mu 5 -> 80 uN"),
+                     ("5d", "mean mu against N_am")}, noted
+    title = F.WHY.split(", ", 1)[1]
+    with open(os.path.join(EX, "..", "doc", "results.md")) as f:
+        assert ("## " + title + "\n") in f.read()
+
+
+def test_every_mu_axis_starts_at_zero(figs, tmp_path, monkeypatch):
+    """The figures whose y axis is mu (3a, 3b, 4a, 5c, 5d) start it at 0."""
+    seen = {}
+    real = F._save
+
+    def keep(fig, path):
+        seen[os.path.basename(path)] = [ax.get_ylim() for ax in fig.axes]
+        real(fig, path)
+    monkeypatch.setattr(F, "_save", keep)
+    for f in ("3a", "3b", "4a", "5c", "5d"):
+        F.MAKERS[f](figs[f], str(tmp_path))
+    assert sorted(seen) == ["fig3a.png", "fig3b.png", "fig4a.png", "fig5c.png", "fig5d.png"]
+    for name, lims in seen.items():
+        assert lims[0][0] == 0 and lims[0][1] > 0, (name, lims)
+
+
 @pytest.mark.parametrize("ours,paper,want", [
     (0.1376 * 1.099, 0.1376, "yes"), (0.1376 * 1.101, 0.1376, "no"),
     (0.1376 * 0.901, 0.1376, "yes"), (0.1376 * 0.899, 0.1376, "no"),
@@ -232,10 +270,10 @@ def test_the_driver_reuses_complete_logs_and_writes_the_summary(figs, made, tmp_
     assert got == [r.cells() for f in F.FIGURES for r in rows[f]]
     with open(os.path.join(out, "summary.csv")) as f:
         assert list(csv.reader(f)) == [["figure", "quantity", "paper", "ours",
-                                        "within_10_percent"]] + got
+                                        "within_10_percent", "note"]] + got
     with open(os.path.join(out, "summary.md")) as f:
         md = f.read().splitlines()
-    assert md[2] == "| figure | quantity | paper | ours | within 10 % |"
+    assert md[2] == "| figure | quantity | paper | ours | within 10 % | note |"
     assert md[4:] == ["| " + " | ".join(r) + " |" for r in got]
     with open(os.path.join(out, "runs.csv")) as f:
         runs = [r for r in csv.DictReader(f) if not r["case"].startswith("#")]
@@ -271,4 +309,4 @@ def test_a_failing_run_puts_its_error_line_in_the_summary(figs, tmp_path):
     assert all(not r[3].startswith("not") for r in got if r[0] == "5d")
     with open(os.path.join(out, "runs.csv")) as f:
         st = {r["case"]: r["status"] for r in csv.DictReader(f)}
-    assert st[lost.name] == "failed" and list(st.values()).count("reused") == 10
+    assert st[lost.name] == "failed" and list(st.values()).count("reused") == 5 + 7
