@@ -692,15 +692,16 @@ def main(argv=None):
         "paper-numbers and write, for each quantitative figure of the paper (Fig. 2a, "
         "2b, 3a, 3b, 4a, 4b, 5c, 5d), a PNG and a CSV table of ours beside the paper's "
         "numbers, and a summary table (summary.md, summary.csv: figure, quantity, "
-        "paper, ours, within 10 %), which is also printed.",
+        "paper, ours, within 10 %, note), which is also printed.",
         epilog="Examples:\n  asph-figures --quick -o figures\n"
         "  asph-figures -o figures-full --np 2\n"
         "  asph-figures --quick --only 2a 3a 4b -o fig-smooth\nSee doc/tools.md.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     add_version(ap)
     ap.add_argument("--quick", action="store_true",
-                    help="shorter slides (2.5 um) and fewer cases: a few minutes on 2 "
-                    "cores (default: the full set, 10 um smooth and 5 um sinusoidal)")
+                    help="shorter slides (2.5 um) and fewer cases, Fig. 5d at N_wl = 12: "
+                    "a few minutes on 2 cores (default: the full set, 10 um smooth, 5 um "
+                    "sinusoidal, Fig. 5d at N_wl = 40 over 3 um)")
     ap.add_argument("-o", "--output", default="figures", metavar="DIR",
                     help="output directory: figures, tables, summary; the runs in "
                     "OUTPUT/runs (default ./figures)")
