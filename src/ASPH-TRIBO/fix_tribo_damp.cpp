@@ -29,13 +29,14 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 namespace tmath = asphtribo::tribo;
 
-static constexpr const char *USAGE = "fix ID group tribo/damp gamma Vx Vy Vz [integrate exact|force]";
+static constexpr const char *USAGE =
+    "fix ID group tribo/damp gamma Vx Vy Vz [integrate exact|force] [components xyz|xy|xz|yz|x|y|z]";
 
 /* ---------------------------------------------------------------------- */
 
 FixTriboDamp::FixTriboDamp(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), gamma(0.0), vref{0.0, 0.0, 0.0}, exact(1), eremoved(0.0), warned(0),
-    dt_step(0.0)
+    Fix(lmp, narg, arg), gamma(0.0), vref{0.0, 0.0, 0.0}, on{1, 1, 1}, exact(1), eremoved(0.0),
+    warned(0), dt_step(0.0)
 {
   if (narg < 7) error->all(FLERR, "fix tribo/damp: too few arguments; usage: {}", USAGE);
 
@@ -47,15 +48,26 @@ FixTriboDamp::FixTriboDamp(LAMMPS *lmp, int narg, char **arg) :
     vref[a] = finite_numeric(FLERR, lmp, std::string("fix tribo/damp: ") + vname[a], arg[4 + a]);
 
   for (int iarg = 7; iarg < narg; iarg += 2) {
-    if (strcmp(arg[iarg], "integrate") != 0)
-      error->all(FLERR, "fix tribo/damp: unknown keyword '{}' (known: integrate)", arg[iarg]);
-    if (iarg + 1 >= narg) error->all(FLERR, "fix tribo/damp: keyword integrate needs a value");
-    if (strcmp(arg[iarg + 1], "exact") == 0)
-      exact = 1;
-    else if (strcmp(arg[iarg + 1], "force") == 0)
-      exact = 0;
-    else
-      error->all(FLERR, "fix tribo/damp: integrate = '{}' must be exact or force", arg[iarg + 1]);
+    const std::string key = arg[iarg];
+    if (key != "integrate" && key != "components")
+      error->all(FLERR, "fix tribo/damp: unknown keyword '{}' (known: integrate components)", key);
+    if (iarg + 1 >= narg) error->all(FLERR, "fix tribo/damp: keyword {} needs a value", key);
+    const std::string value = arg[iarg + 1];
+    if (key == "integrate") {
+      if (value == "exact")
+        exact = 1;
+      else if (value == "force")
+        exact = 0;
+      else
+        error->all(FLERR, "fix tribo/damp: integrate = '{}' must be exact or force", value);
+    } else {
+      const bool ok = value == "xyz" || value == "xy" || value == "xz" || value == "yz" ||
+          value == "x" || value == "y" || value == "z";
+      if (!ok)
+        error->all(FLERR, "fix tribo/damp: components = '{}' must be one of xyz xy xz yz x y z",
+                   value);
+      for (int a = 0; a < 3; ++a) on[a] = value.find("xyz"[a]) != std::string::npos;
+    }
   }
 
   scalar_flag = 1;    // energy removed, cumulative
@@ -135,6 +147,7 @@ void FixTriboDamp::post_force(int /*vflag*/)
     if (!(mask[i] & groupbit)) continue;
     const double m = rmass ? rmass[i] : mass[type[i]];
     for (int a = 0; a < 3; ++a) {
+      if (!on[a]) continue;
       const double fd = tmath::damp_force(m, gamma, v[i][a], vref[a]) * to_force;
       f[i][a] += fd;
       power += fd * v[i][a];
@@ -161,6 +174,7 @@ void FixTriboDamp::end_of_step()
     if (!(mask[i] & groupbit)) continue;
     const double m = rmass ? rmass[i] : mass[type[i]];
     for (int a = 0; a < 3; ++a) {
+      if (!on[a]) continue;
       const double vnew = tmath::damp_exact(v[i][a], vref[a], decay);
       de += 0.5 * m * (v[i][a] * v[i][a] - vnew * vnew);
       v[i][a] = vnew;

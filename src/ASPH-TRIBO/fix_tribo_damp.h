@@ -2,7 +2,7 @@
    ASPH-TRIBO: fix tribo/damp, dissipation towards a reference velocity
    (paper eq. 17). See doc/fix_tribo_damp.md.
 
-   fix ID group tribo/damp gamma Vx Vy Vz [integrate exact|force]
+   fix ID group tribo/damp gamma Vx Vy Vz [integrate exact|force] [components xyz|...]
 
    exact (default): v <- V + (v - V) exp(-gamma dt) at the end of each step,
                     after the integrator; stable for any gamma dt
@@ -40,6 +40,7 @@ class FixTriboDamp : public Fix {
  private:
   double gamma;       // gamma_dis (1/time)
   double vref[3];     // V_dis
+  int on[3];          // the damped components (keyword components; default all three)
   int exact;          // 1: exact exponential update, 0: explicit force
   double eremoved;    // energy removed by this rank's atoms, cumulative
   int warned;         // gamma dt > 1 warning given this run

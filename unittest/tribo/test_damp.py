@@ -171,3 +171,27 @@ run 3
 """))
     assert p.returncode == 0, p.out[-2000:]
     assert "WARNING: fix tribo/damp integrate force: gamma*dt = 1.5 > 1" in p.out
+
+
+@pytest.mark.parametrize("mode", ["exact", "force"])
+def test_components_damp_only_the_named_ones(mode):
+    """components xy: v_x, v_y decay towards V_x, V_y as with all three, v_z is left
+    exactly as it was, and the energy removed is the x, y kinetic energy taken away.
+    Catches: the keyword ignored (v_z damped), the mask applied to the wrong index,
+    the removed energy counted over all three components."""
+    gamma, dt, n = 1e3, 1e-4, 50
+    lmp, v0 = free_atoms(gamma, dt, mode)
+    lmp.command(f"fix d all tribo/damp {gamma} {VREF[0]} {VREF[1]} {VREF[2]} "
+                f"integrate {mode} components xy")
+    lmp.command(f"run {n}")
+    v = by_id(lmp, "v")
+    np.testing.assert_array_equal(v[:, 2], v0[:, 2])
+    g = gamma * dt
+    decay = np.exp(-g * n) if mode == "exact" else (1 - g / 2) ** 2 * (1 - g) ** (n - 1)
+    np.testing.assert_allclose(v[:, :2] - VREF[:2], (v0[:, :2] - VREF[:2]) * decay,
+                               rtol=1e-10, atol=1e-13)
+    if mode == "exact":
+        removed = lmp.extract_fix("d", LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR)
+        assert removed == pytest.approx(kinetic(v0[:, :2]) - kinetic(v[:, :2]), rel=1e-11)
+    lmp.close()
+

@@ -101,11 +101,15 @@ CASES = [
     ("damp: Vx inf", base() + "fix d top tribo/damp 1000 inf 0 0",
      not_a_number("inf", "tribo/damp")),
     ("damp: unknown keyword", base() + "fix d top tribo/damp 1000 0 0 0 mode exact",
-     r"fix tribo/damp: unknown keyword 'mode' \(known: integrate\)"),
+     r"fix tribo/damp: unknown keyword 'mode' \(known: integrate components\)"),
     ("damp: integrate no value", base() + "fix d top tribo/damp 1000 0 0 0 integrate",
      r"fix tribo/damp: keyword integrate needs a value"),
     ("damp: integrate value", base() + "fix d top tribo/damp 1000 0 0 0 integrate verlet",
      r"fix tribo/damp: integrate = 'verlet' must be exact or force"),
+    ("damp: components value", base() + "fix d top tribo/damp 1000 0 0 0 components w",
+     r"fix tribo/damp: components = 'w' must be one of xyz xy xz yz x y z"),
+    ("damp: components no value", base() + "fix d top tribo/damp 1000 0 0 0 components",
+     r"fix tribo/damp: keyword components needs a value"),
     ("damp: force unstable", base() + "fix d top tribo/damp 1000 0 0 0 integrate force\n"
      "timestep 0.01\nrun 0",
      r"fix tribo/damp integrate force: gamma\*dt = 10 >= 2 is unstable.*use integrate exact "
@@ -178,4 +182,4 @@ def test_error(name, script, pattern):
 def test_count():
     """The number of error cases, for the bad-input suite's tally."""
     print(f"tribo error cases: {len(CASES)}")
-    assert len(CASES) == 47
+    assert len(CASES) == 49
