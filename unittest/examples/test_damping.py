@@ -131,7 +131,7 @@ def test_boundary_fixes_act_on_those_groups_in_x_and_y(boundary):
     ldb = echoed(log, "ldb")
     assert ldb[:2] == ["slider", "addforce"] and float(ldb[4]) == pytest.approx(-284 / 256)
     last = tables(log)[-1]
-    assert {"v_zsl", "v_vxc"} <= set(last["columns"])
+    assert {"v_zsl", "v_zsc", "v_zbc", "v_vxc"} <= set(last["columns"])
 
 
 def test_boundary_prep_rests_the_slider_on_its_contacts(tmp_path):
