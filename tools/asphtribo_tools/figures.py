@@ -693,7 +693,19 @@ def main(argv=None):
                     help="seconds allowed per run (default 3600)")
     ap.add_argument("--dry-run", action="store_true",
                     help="print the lmp_asph commands and stop")
+    ap.add_argument("--beyond", action="store_true",
+                    help="instead: the model's own friction with -var damping boundary "
+                    "(not the paper's), plots and tables from the reference logs in "
+                    "examples/smooth and examples/corrugation (asphtribo_tools.beyond); "
+                    "runs nothing")
     a = ap.parse_args(argv)
+    if a.beyond:
+        from . import beyond
+        try:
+            return beyond.main(find_examples(a.examples), a.output)
+        except (FiguresError, analysis.AnalysisError, OSError) as e:
+            print("asph-figures: error: %s" % e, file=sys.stderr)
+            return 2
     try:
         rows = make_figures("quick" if a.quick else "full", a.output, a.only, a.np_,
                             a.mpirun, a.lmp, a.examples, a.pot, a.force, a.timeout,
