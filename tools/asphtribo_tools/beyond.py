@@ -68,8 +68,11 @@ def analyse(path, period):
     w0, w1 = fr["period"]["window"]
     m = (d >= w0 - 1e-9) & (d <= w1 + 1e-9)
     out = {"log": path, "window": (w0, w1), "n_periods": fr["period"]["n_periods"],
-           "mu": fr["mu"], "fnor": fr["fnor"], "stick_slip": fr["stick_slip"],
-           "energy": en}
+           "period": fr["period"]["period"],
+           "mu": fr["mu"], "ffri": fr["ffri"], "fnor": fr["fnor"],
+           "stick_slip": fr["stick_slip"], "energy": en,
+           # the normal force on the whole slider (contacts; = the load on average)
+           "load": analysis.window_mean(d, s["c_fall[2]"], w0, w1)}
     if "v_zsl" in s:
         z = s["v_zsl"]
         out["z"] = {"min": float(z[m].min()), "max": float(z[m].max()),
@@ -117,6 +120,11 @@ def rows(res):
                "window_um": "%.3f-%.3f" % r["window"], "n_periods": r["n_periods"],
                "mu_mean": r["mu"]["mean"], "mu_min": r["mu"]["min"],
                "mu_max": r["mu"]["max"], "fnor_mean": r["fnor"]["mean"],
+               # mean F_fri over mean F_nor: robust where F_nor nearly vanishes
+               "mu_of_means": r["ffri"]["mean"] / r["fnor"]["mean"],
+               # the anchors' drag: W_in per distance over the whole slider's F_nor
+               "mu_work": w / ((r["n_periods"] - 1) * r["period"] * r["load"]),
+               "fnor_slider_mean": r["load"],
                "stick_slip": r["stick_slip"]["ratio"] if r["stick_slip"] else math.nan,
                "W_in_per_period": w / max(r["n_periods"] - 1, 1),
                "residual_rel": en["relative_residual"]}
@@ -261,12 +269,14 @@ def markdown(table):
     """the main columns: mu, the gap, and each energy term's change per period
     (1e-15 J; the anchors' work W_in and where it went)"""
     terms = ("f_dsl", "f_dsb", "Q_visc", "KE", "U", "U_con", "U_load")
-    lines = ["| case | parameters | mean mu [min, max] | tan(mean slope) | gap start -> end "
-             "(um) | W_in | " + " | ".join(terms) + " | residual / largest flow |",
-             "|---" * (7 + len(terms)) + "|"]
+    lines = ["| case | parameters | mean mu [min, max] | <F_fri>/<F_nor> | W_in/(d F_nor) | "
+             "tan(mean slope) | gap start -> end (um) | W_in | " + " | ".join(terms) +
+             " | residual / largest flow |",
+             "|---" * (9 + len(terms)) + "|"]
     for r in table:
         cells = [r["case"], r["params"],
                  "%.3g [%.3g, %.3g]" % (r["mu_mean"], r["mu_min"], r["mu_max"]),
+                 "%.3g" % r["mu_of_means"], "%.2g" % r["mu_work"],
                  "%.3f" % r["tan_mean_slope"] if "tan_mean_slope" in r else "-",
                  "%.3f -> %.3f" % (r["gap_start"], r["gap_end"]) if "gap_start" in r else "-",
                  "%.3g" % r["W_in_per_period"]]
