@@ -165,6 +165,12 @@ def _curve(ax, r, label, col="c_fric[3]"):
     ax.plot(s["f_spr[5]"], s[col], lw=0.7, label=label)
 
 
+def _drag(r):
+    """the anchors' work per sliding distance over the whole slider's normal force"""
+    en = r["energy"]
+    return en["delta"]["W_in"] / ((r["n_periods"] - 1) * r["period"] * r["load"])
+
+
 def _gap(ax, r, label, x="f_spr[5]"):
     s = analysis.load_series(r["log"])
     ax.plot(s[x], s["v_zsc"] - s["v_zbc"], lw=0.9, label=label)
@@ -198,11 +204,14 @@ def plots(res, out, examples):
             _curve(ax[0], res[c], "N_am = %d" % res[c]["params"]["N_am"])
             _gap(ax[1], res[c], "N_am = %d" % res[c]["params"]["N_am"])
         n = [res[c]["params"]["N_am"] for c in cor]
-        ax[2].plot(n, [res[c]["mu"]["mean"] for c in cor], "o-", label="model, mean mu")
+        ax[2].plot(n, [res[c]["ffri"]["mean"] / res[c]["fnor"]["mean"] for c in cor], "o-",
+                   label="model, <F_fri>/<F_nor> (contact layer)")
+        ax[2].plot(n, [_drag(res[c]) for c in cor], "^-", label="model, anchors' drag W_in/(d F_nor)")
         ax[2].plot(n, [geometric(k) for k in n], "s--", label="tan(mean slope) = 4A/lambda")
-        ax[0].set(xlabel="sliding distance (um)", ylabel="mu (contact layer)")
+        ax[0].set(xlabel="sliding distance (um)", ylabel="mu (contact layer; clipped)",
+                  ylim=(-2, 2))
         ax[1].set(xlabel="sliding distance (um)", ylabel="gap <z> slider - substrate contact layer (um)")
-        ax[2].set(xlabel="N_am", ylabel="mu over whole wavelengths")
+        ax[2].set(xlabel="N_am", ylabel="friction over whole wavelengths")
         for a in ax:
             a.legend(fontsize=8)
         fig.suptitle("damping boundary, corrugation across the sliding direction (N_wl = 8)")
@@ -242,19 +251,24 @@ def plots(res, out, examples):
     if res:
         made.append(gap_plot(res, examples, out, plt))
         cases = [c for c, *_ in CASES if c in res and c not in ("V50", "G010")]
-        fig, ax = plt.subplots(figsize=(12, 4))
-        bottom_p, bottom_n = np.zeros(len(cases)), np.zeros(len(cases))
-        for k in SHARES:
-            v = np.array([res[c]["energy"]["share_of_W_in"].get(k, 0.0) for c in cases])
-            b = np.where(v >= 0, bottom_p, bottom_n)
-            ax.bar(range(len(cases)), v, bottom=b, label=k)
-            bottom_p += np.where(v >= 0, v, 0)
-            bottom_n += np.where(v < 0, v, 0)
+        fig, ax = plt.subplots(figsize=(12, 4.5))
+        terms = ("W_in",) + SHARES
+        width = 0.8 / len(terms)
+        for j, k in enumerate(terms):
+            v = []
+            for c in cases:
+                en, n = res[c]["energy"], res[c]["n_periods"]
+                d = en["parts"][k] if k in en["parts"] else en["delta"][k]
+                v.append(d / max(n - 1, 1))
+            ax.bar(np.arange(len(cases)) + (j - len(terms) / 2) * width, v, width, label=k)
+        ax.axhline(0, color="k", lw=0.5)
+        ax.set_yscale("symlog", linthresh=0.01)
         ax.set_xticks(range(len(cases)))
         ax.set_xticklabels(cases, rotation=30, fontsize=8)
-        ax.set(ylabel="share of the anchors' work W_in")
-        ax.legend(fontsize=7, ncol=4)
-        fig.suptitle("damping boundary: where the anchors' work goes (whole periods)")
+        ax.set(ylabel="change per period (1e-15 J)")
+        ax.legend(fontsize=7, ncol=5)
+        fig.suptitle("damping boundary: the energy balance per period (lattice spacing or "
+                     "wavelength); f_dsl, f_dsb: energy the dampings removed")
         made.append(_save(fig, os.path.join(out, "beyond-energy.png")))
     return made
 
