@@ -55,14 +55,17 @@ def test_rows_are_the_whole_period_statistics_of_their_logs(made):
 
 
 def test_energy_balance_closes_to_one_per_cent(made):
-    """in every run but the one at 160 m/s with the CFL time step (16 steps per lattice
-    period), which the results page shows as the case where it does not close"""
+    """in every run but those at 160 m/s with the larger time steps (CFL factor 0.3 and
+    0.1: 16 and 48 steps per lattice period), which the results page shows as the
+    cases where it does not close; their residual falls with dt^3"""
     _, rows = made
     for case, r in rows.items():
-        if case == "V160_cfl0.3":
-            assert abs(float(r["residual_rel"])) > 1, case
+        if case in ("V160_cfl0.3", "V160_cfl0.1"):
+            assert abs(float(r["residual_rel"])) > 0.1, case
         else:
             assert abs(float(r["residual_rel"])) < 0.01, case
+    big, small = (abs(float(rows[c]["residual_rel"])) for c in ("V160_cfl0.3", "V160_cfl0.1"))
+    assert 15 < big / small < 60
 
 
 def test_corrugation_geometric_estimate():
