@@ -119,7 +119,7 @@ def test_flipped_friction_fails_the_statistics(run):
 def test_friction_against_load_share_and_lattice_period(run):
     from asphtribo_tools.analysis import load_series
     text = open(run).read()
-    load = float(re.search(r"fix\s+spr slider tribo/spring \S+ \S+ load (\S+)", text).group(1))
+    load = float(re.search(r"fix\s+spr\s+slider\s+tribo/spring\s+\S+\s+\S+\s+load\s+(\S+)", text).group(1))
     n = int(re.search(r"(\d+) atoms in group slider\n", text).group(1))
     nf = int(re.search(r"(\d+) atoms in group slider_contact\n", text).group(1))
     lx = float(re.search(r"orthogonal box = \(\S+ \S+ \S+\) to \((\S+)", text).group(1))
