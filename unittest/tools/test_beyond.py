@@ -56,7 +56,7 @@ def test_rows_are_the_whole_period_statistics_of_their_logs(made):
 
 def test_energy_balance_closes_to_one_per_cent(made):
     """in every run but those at 160 m/s with the larger time steps (CFL factor 0.3 and
-    0.1: 16 and 48 steps per lattice period), which the results page shows as the
+    0.1: 15 and 45 steps per lattice period), which the results page shows as the
     cases where it does not close; the residual falls steeply with dt"""
     _, rows = made
     for case, r in rows.items():
