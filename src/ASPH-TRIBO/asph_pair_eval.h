@@ -219,8 +219,8 @@ namespace paireval {
 
   // pair_rates hands each rate to a sink as it is made (in the order the pair loop adds
   // them, so that each value is added and dropped early): add.add_i(k, x) adds x to
-  // accumulator k of atom i, add.add_j(k, x) to that of j, add.add_heat(x) the viscous
-  // heating. Rates is the sink that keeps them (the unit tests); the loop's sink adds
+  // accumulator k of atom i, add.add_j(k, x) to that of j, add.sub_j(k, x) subtracts it
+  // from that of j, add.add_heat(x) the viscous heating. Rates is the sink that keeps them (the unit tests); the loop's sink adds
   // them to its sums (pairloop::LaneSums).
   template <typename T> struct Rates {
     T i[NACC];    // atom i's share, by accumulator
@@ -228,6 +228,7 @@ namespace paireval {
     T heat;       // viscous heating of the sides weighted in: (1 + wj)/2 m_i m_j Pi v.g
     ASPH_PAIR_FN void add_i(int k, T x) { i[k] = x; }
     ASPH_PAIR_FN void add_j(int k, T x) { j[k] = x; }
+    ASPH_PAIR_FN void sub_j(int k, T x) { j[k] = -x; }
     ASPH_PAIR_FN void add_heat(T x) { heat = x; }
   };
 
@@ -240,9 +241,8 @@ namespace paireval {
   {
     const T mi = i.m(), mj = j.m(), mm = mj * mi, wmm = wj * mm;
     // i: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
-    add.add_i(AF, mm * t.Ag[0]);
-    add.add_i(AF + 1, mm * t.Ag[1]);
-    add.add_i(AF + 2, mm * t.Ag[2]);
+    const T f0 = mm * t.Ag[0], f1 = mm * t.Ag[1], f2 = mm * t.Ag[2];
+    add.add_i(AF, f0), add.add_i(AF + 1, f1), add.add_i(AF + 2, f2);
     add.add_i(ADRHO, mj * t.vg);
     add.add_i(ADU, T(-0.5) * mj * t.vAg);
     const T cLi = -j.mrho();
@@ -253,10 +253,9 @@ namespace paireval {
     // m_i du_i + m_j du_j from the Pi term: 1/2 m_i m_j Pi v.g on each side
     add.add_heat((T(0.5) + T(0.5) * wj) * mm * t.Pi * t.vg);
     // j: the same with the masses swapped, the force with the opposite sign
-    const T nwmm = -wmm;
-    add.add_j(AF, nwmm * t.Ag[0]);
-    add.add_j(AF + 1, nwmm * t.Ag[1]);
-    add.add_j(AF + 2, nwmm * t.Ag[2]);
+    // (f_i subtracted: the same value for both sides, converted to double once in
+    // precision mixed)
+    add.sub_j(AF, wj * f0), add.sub_j(AF + 1, wj * f1), add.sub_j(AF + 2, wj * f2);
     add.add_j(ADRHO, wj * mi * t.vg);
     add.add_j(ADU, wj * T(-0.5) * mi * t.vAg);
     const T cLj = -wj * i.mrho();

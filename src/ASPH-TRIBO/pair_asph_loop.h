@@ -187,6 +187,13 @@ namespace pairloop {
       else if (k < NA)
         jd[k * P] += x;
     }
+    inline __attribute__((always_inline)) void sub_j(int k, T x)
+    {
+      if (k >= ADRHO && k < AV)
+        jq[(k - ADRHO) * P] -= x;
+      else if (k < NA)
+        jd[k * P] -= x;
+    }
     inline __attribute__((always_inline)) void add_heat(T x) { heat += x; }
   };
 
