@@ -403,7 +403,7 @@ print("NO ERROR")
 
 
 # the number of cases, as doc/guarantees.md gives it (both change together)
-TOTAL = 242
+TOTAL = 244
 
 
 def test_count(capsys):
