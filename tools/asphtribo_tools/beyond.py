@@ -72,7 +72,7 @@ def analyse(path, period):
     d = s["f_spr[5]"]
     w0, w1 = fr["period"]["window"]
     m = (d >= w0 - 1e-9) & (d <= w1 + 1e-9)
-    out = {"log": path, "window": (w0, w1), "n_periods": fr["period"]["n_periods"],
+    out = {"log": path, "series": s, "window": (w0, w1), "n_periods": fr["period"]["n_periods"],
            "period": fr["period"]["period"],
            "mu": fr["mu"], "ffri": fr["ffri"], "fnor": fr["fnor"],
            "stick_slip": fr["stick_slip"], "energy": en,
@@ -96,16 +96,17 @@ def analyse(path, period):
 
 
 def collect(examples):
-    """{case: result} for the cases whose log is present; the missing ones listed"""
-    res, missing = {}, []
+    """{case: result} for the cases whose log is present; the missing ones listed (a log
+    that several cases share is read and analysed once)"""
+    res, missing, done = {}, [], {}
     for case, folder, part, group, par, period in CASES:
         path = find_log(examples, folder, part)
         if path is None:
             missing.append(case)
             continue
-        r = analyse(path, period)
-        r.update(case=case, group=group, params=par)
-        res[case] = r
+        if (path, period) not in done:
+            done[path, period] = analyse(path, period)
+        res[case] = dict(done[path, period], case=case, group=group, params=par)
     return res, missing
 
 
@@ -163,8 +164,13 @@ def write_table(path, table):
             w.writerow({k: ("%.6g" % v if isinstance(v, float) else v) for k, v in r.items()})
 
 
+def _series(r):
+    """the thermo series of a result (read again only for a bare {"log": path})"""
+    return r["series"] if "series" in r else analysis.load_series(r["log"])
+
+
 def _curve(ax, r, label, col="c_fric[3]"):
-    s = analysis.load_series(r["log"])
+    s = _series(r)
     ax.plot(s["f_spr[5]"], s[col], lw=0.7, label=label)
 
 
@@ -175,7 +181,7 @@ def _drag(r):
 
 
 def _gap(ax, r, label, x="f_spr[5]"):
-    s = analysis.load_series(r["log"])
+    s = _series(r)
     ax.plot(s[x], s["v_zsc"] - s["v_zbc"], lw=0.9, label=label)
 
 
