@@ -208,6 +208,52 @@ def load_series(path, run="last"):
     return {c: arr[:, i] for i, c in enumerate(cols)}
 
 
+def join_runs(parts, step="Step", time="Time"):
+    """One series from the series of a run continued from restart files, in order. A
+    continuation starts again at its restart file's step: its rows replace those of the
+    earlier parts from that step on. LAMMPS starts the time again at 0 there; it is
+    shifted to continue the earlier time (at the earlier part's row of that step, or
+    extrapolated from its last two rows when the log stops before it). The columns are
+    those all parts have (a part may print more, e.g. a progress variable). Cumulative
+    columns such as compute tribo/energy's start again too: take their balance per
+    part (asph-analyze energy)."""
+    out = None
+    for k, ser in enumerate(parts):
+        if step not in ser:
+            raise AnalysisError("joining runs needs a %s column (part %d)" % (step, k + 1))
+        if out is None:
+            out = {c: np.asarray(v, dtype=float) for c, v in ser.items()}
+            continue
+        out = {c: v for c, v in out.items() if c in ser}
+        s0 = ser[step][0]
+        keep = out[step] < s0
+        if not keep.any():
+            raise AnalysisError("part %d starts at step %g, before part %d's rows"
+                                % (k + 1, s0, k))
+        shift = 0.0
+        if time in ser:
+            t_old, s_old = out[time], out[step]
+            at = np.nonzero(s_old == s0)[0]
+            if len(at):
+                shift = t_old[at[0]] - ser[time][0]
+            else:
+                kk = np.nonzero(keep)[0][-2:]
+                rate = ((t_old[kk[-1]] - t_old[kk[0]]) / (s_old[kk[-1]] - s_old[kk[0]])
+                        if len(kk) == 2 else 0.0)
+                shift = t_old[kk[-1]] + rate * (s0 - s_old[kk[-1]]) - ser[time][0]
+        for c in out:
+            v = np.asarray(ser[c], dtype=float) + (shift if c == time else 0.0)
+            out[c] = np.concatenate([out[c][keep], v])
+    return out
+
+
+def load_runs(paths, run="last"):
+    """load_series of one file, or join_runs of several (a run and its continuations)."""
+    if len(paths) == 1:
+        return load_series(paths[0], run)
+    return join_runs([load_series(p, run) for p in paths])
+
+
 def find_column(series, name, kind):
     """The column called `name` (case-insensitive), or the first of DEFAULT_COLUMNS[kind]
     present; None if neither."""
@@ -754,7 +800,9 @@ def _parser():
     add_version(ap)
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("friction", help="mu mean/min/max in the steady window, stick/slip")
-    p.add_argument("file", help="LAMMPS log or CSV")
+    p.add_argument("file", nargs="+",
+                   help="LAMMPS log or CSV; several: a run and its continuations from "
+                   "restart files, in order, joined by step")
     add_friction_args(p)
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     e = sub.add_parser("energy", help="energy balance (compute tribo/energy) over the "
@@ -857,7 +905,8 @@ def main(argv=None):
     a = _parser().parse_args(argv)
     try:
         if a.cmd == "friction":
-            r = friction_analysis(load_series(a.file, a.run), **friction_kwargs(a))
+            r = friction_analysis(load_runs(a.file, a.run), **friction_kwargs(a))
+            a.file = " + ".join(a.file)
             report = _friction_report
         elif a.cmd == "energy":
             r = energy_analysis(load_series(a.file, a.run), a.prefix, a.part, a.time,

@@ -375,3 +375,50 @@ def test_g_columns_by_name():
         assert m and (int(m.group(1)), int(m.group(2))) == ij, name
     for name in ("c_g[1]", "c_gm[1]", "c_gm[12]", "c_fric[3]", "Step", "flag12", "gm11"):
         assert not A.G_COLUMN_RE.search(name), name
+
+
+def _run_part(steps, t0_step, dt=0.01):
+    """Rows of a run that (re)started at step t0_step: Time from 0 there, mu a sine of
+    the step, so that a correct join is the uninterrupted series."""
+    s = np.asarray(steps, dtype=float)
+    return {"Step": s, "Time": (s - t0_step) * dt, "v_mu": 0.5 + 0.1 * np.sin(s / 7.0),
+            "v_d": s * 0.5}
+
+
+def test_join_runs_continuations():
+    whole = _run_part(range(0, 101), 0)
+    # part 1 logged to step 60; restarted from step 50 (rows 50-60 replaced), its log
+    # cut at 80; restarted from step 85 (no row of 85 before it: time extrapolated)
+    parts = [_run_part(range(0, 61), 0), _run_part(range(50, 81), 50),
+             _run_part(range(85, 101), 85)]
+    j = A.join_runs(parts)
+    keep = (whole["Step"] <= 80) | (whole["Step"] >= 85)
+    for c in whole:
+        np.testing.assert_allclose(j[c], whole[c][keep], rtol=0, atol=1e-12)
+    r1 = A.friction_analysis(j, mu="v_mu", distance="v_d", skip_fraction=0)
+    assert r1["n_samples"] == keep.sum()
+    # the command line joins the same way, and names every file
+    with pytest.raises(A.AnalysisError, match="starts at step"):
+        A.join_runs([parts[1], parts[0]])
+    # the columns all parts have
+    two = A.join_runs([parts[0], {"Step": parts[1]["Step"], "Time": parts[1]["Time"]}])
+    assert sorted(two) == ["Step", "Time"] and len(two["Step"]) == 81
+    with pytest.raises(A.AnalysisError, match="needs a Step column"):
+        A.join_runs([parts[0], {"Time": parts[1]["Time"]}])
+
+
+def test_friction_cli_joins_logs(tmp_path):
+    def log(part):
+        rows = "\n".join("%d %.6g %.6g %.6g" % (s, t, m, d) for s, t, m, d in
+                         zip(part["Step"], part["Time"], part["v_mu"], part["v_d"]))
+        return "Step Time v_mu v_d\n%s\nLoop time of 1 on 1 procs for 1 steps with 1 atoms\n" % rows
+    p1, p2 = tmp_path / "log.1", tmp_path / "log.2"
+    p1.write_text(log(_run_part(range(0, 61), 0)))
+    p2.write_text(log(_run_part(range(50, 101), 50)))
+    out = subprocess.run([PY, os.path.join(TOOLS, "asph-analyze"), "friction", str(p1),
+                          str(p2), "--mu", "v_mu", "--distance", "v_d", "--skip-fraction",
+                          "0", "--json"], capture_output=True, text=True, check=True).stdout
+    r = json.loads(out)
+    whole = _run_part(range(0, 101), 0)
+    assert r["n_samples"] == 101
+    assert abs(r["mu"]["mean"] - whole["v_mu"].mean()) < 1e-6
