@@ -32,17 +32,22 @@ def _scale_force(unit):
 
 
 def friction_plot(files, output, labels=None, size=(8, 6), dpi=100, force_unit="uN",
-                  title=None, shade=True, **kw):
+                  title=None, shade=True, join=False, **kw):
     """F_fri, F_nor and mu against sliding distance; kw: analysis.friction_analysis
-    column and window options."""
+    column and window options. join: the files are one run and its continuations,
+    drawn as one curve (analysis.join_runs)."""
     plt = pyplot()
-    labels = labels or [os.path.basename(f) for f in files]
+    run = kw.pop("run", "last")
+    if join:
+        runs = [analysis.load_runs(files, run)]
+        labels = labels or [" + ".join(os.path.basename(f) for f in files)]
+    else:
+        runs = [analysis.load_series(f, run) for f in files]
+        labels = labels or [os.path.basename(f) for f in files]
     fig, axes = plt.subplots(3, 1, figsize=size, sharex=True)
     s = _scale_force(force_unit)
-    run = kw.pop("run", "last")
-    for n, (f, lab) in enumerate(zip(files, labels)):
+    for n, (ser, lab) in enumerate(zip(runs, labels)):
         ls = LINESTYLES[n % len(LINESTYLES)]
-        ser = analysis.load_series(f, run)
         fkw = {k: kw[k] for k in ("time", "step", "dt", "ffri", "fnor", "mu", "distance",
                                   "V", "t0") if k in kw}
         a = analysis.friction_series(ser, **fkw)
@@ -244,7 +249,10 @@ def _parser():
 
     p = sub.add_parser("friction", help="F_fri, F_nor, mu vs sliding distance")
     p.add_argument("files", nargs="+", help="LAMMPS logs or CSV files")
-    p.add_argument("--label", nargs="+", help="one label per file")
+    p.add_argument("--label", nargs="+", help="one label per file (per run with --join)")
+    p.add_argument("--join", action="store_true",
+                   help="the files are one run and its continuations from restart files, "
+                   "in order: one curve, joined by step as asph-analyze friction joins them")
     p.add_argument("--force-unit", choices=("uN", "nN", "mN"), default="uN",
                    help="force axis unit (data in nN, units micro; default uN)")
     analysis.add_friction_args(p)
@@ -283,7 +291,7 @@ def _plot(a):
     if a.cmd == "friction":
         return friction_plot(a.files, a.output, labels=a.label, size=a.size, dpi=a.dpi,
                              force_unit=a.force_unit, title=a.title, run=a.run,
-                             **analysis.friction_kwargs(a))
+                             join=a.join, **analysis.friction_kwargs(a))
     if a.cmd == "particles":
         out, info = particles.particles_plot(
             a.dump, a.output or a.dump + ".png", color=a.color, frame=a.frame,

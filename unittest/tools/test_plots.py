@@ -279,3 +279,30 @@ def test_example_dump_and_progress_switches(tmp_path):
     assert read_log(off)[-1]["columns"][-2:] != ["v_done", "CPULeft"]
     assert read_log(off)[-1]["columns"][-1] == "CPULeft"
     assert not os.path.exists(str(tmp_path / "off" / "smooth.dump"))
+
+
+def test_friction_plot_join_of_continued_logs(tmp_path):
+    """--join draws a run and its continuation (rows from the restart's step on, Time
+    from 0 there) as the one curve of the uninterrupted run."""
+    whole = str(tmp_path / "log.whole")
+    friction_log(whole)
+    with open(whole) as f:
+        lines = f.read().splitlines()
+    head, rows = lines[:2], lines[2:-1]
+    p1, p2 = str(tmp_path / "log.p1"), str(tmp_path / "log.p2")
+    with open(p1, "w") as f:      # cut at step 500, continued from a restart at step 400
+        f.write("\n".join(head + rows[:501]) + "\n")
+    cont = []
+    for r in rows[400:]:
+        c = r.split()
+        c[1] = "%.6g" % (float(c[1]) - 0.4)
+        cont.append(" ".join(c))
+    with open(p2, "w") as f:
+        f.write("\n".join(head + cont) + "\nLoop time of 1 on 1 procs\n")
+    one = P.friction_plot([whole], str(tmp_path / "whole.png"), labels=["run"])
+    two = P.friction_plot([p1, p2], str(tmp_path / "joined.png"), labels=["run"], join=True)
+    a, b = check_png(one), check_png(two)
+    assert np.abs(a - b).max() <= 8 and (np.abs(a - b) > 0).mean() < 1e-3
+    apart = check_png(P.friction_plot([p1, p2], str(tmp_path / "apart.png"),
+                                      labels=["run", "run"]))
+    assert (np.abs(a - apart) > 0).mean() > 1e-3      # not joined: two curves, another plot
