@@ -108,8 +108,9 @@ int main(int argc, char **argv)
     pk::pack_cluster(cl, c, blk, [&](double *b, int l, int i) {
       const double sr[6] = {-1e3 * (1 + 0.1 * U(gen)), -1e3, -1e3, 10 * U(gen), 10 * U(gen),
                             10 * U(gen)};
-      pk::pack_atom(b, l, &x[3 * i], &v[3 * i], g, kp.norm * 0.2 * 0.2 * 0.05, sr, 4.0, RHO,
-                    MASS);
+      pk::pack_atom(b, l, &x[3 * i],
+                    asphtribo::paireval::prepare_side(g, 0.2 * 0.2 * 0.05, kp.norm, sr, 4.0, RHO,
+                                                      MASS, &v[3 * i]));
       return &x[3 * i];
     });
     pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::LANES]);

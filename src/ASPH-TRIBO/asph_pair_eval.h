@@ -1,39 +1,45 @@
 /* -*- c++ -*- ----------------------------------------------------------
    ASPH-TRIBO: the physics of one pair of pair_style asph, in scalars (no
-   LAMMPS, no Eigen), for the vectorised pair loop (pair_asph_loop.h).
+   LAMMPS, no Eigen, nothing from std::), for the vectorised pair loop
+   (pair_asph_loop.h), which only loads, masks and adds what this file returns.
 
-   pair_eval() takes the separation r = x_i - x_j and the per-atom values of
-   both atoms (a Side each) and returns the pair's terms (Terms): the kernel on
-   both sides (eq. 10, 11) and its pair average (sec. 2.1), g = grad_i W_ij, the
-   artificial viscosity Pi_ij (eq. 12, printed or dissipative form), A_ij =
-   sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I (eq. 2, 13) applied to g, and the
-   products the rates are made of. A_ij is the same for (i,j) and (j,i) and g
-   changes sign, so the rates of both atoms follow by the partner's mass:
-     dv_i/dt   += m_j Ag          dv_j/dt   -= m_i Ag          (eq. 2)
-     drho_i/dt += m_j vg          drho_j/dt += m_i vg          (eq. 1)
-     du_i/dt   += -1/2 m_j vAg    du_j/dt   += -1/2 m_i vAg    (eq. 3)
-     L_i^ab    += -(m_j/rho_j) v^a g^b     L_j^ab += -(m_i/rho_i) v^a g^b   (eq. 5)
-   with v = v_i - v_j; viscous heating 1/2 m_i m_j Pi vg on each side. The
-   caller multiplies by the masses and sums (the pair loop: in the order its
-   results have always had, e.g. (-(m_j/rho_j) v^a) g^b, and m_i of the double
-   i sums at the end). The unit tests compare pair_eval, pair by pair, with the
-   Eigen reference (unittest/math/asph_pair_reference.h).
+   - One atom: prepare_side() makes the record a pair reads of an atom (Side:
+     G, G^T G, the kernel's normalisation times det G, sigma/rho^2, c, 1/rho, m,
+     m/rho, v; the fields enum), pad_side() that of a padding lane.
+   - One pair: pair_eval() takes the separation r = x_i - x_j and both atoms'
+     records and returns the pair's terms (Terms): the kernel on both sides
+     (eq. 10, 11) and its pair average (sec. 2.1), g = grad_i W_ij, the artificial
+     viscosity Pi_ij (eq. 12, printed or dissipative form), A_ij =
+     sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I (eq. 2, 13) applied to g, v.g
+     and v.A g.
+   - Its rates: pair_rates() turns the terms into the pair's share of the
+     accumulators (the rates enum) of both atoms, with their masses and signs,
+     and hands each to a sink (the loop's sums, or Rates).
+     A_ij is the same for (i,j) and (j,i) and g changes sign, so, with v = v_i - v_j,
+       f_i       = m_i m_j A g         f_j       = -f_i                  (eq. 2)
+       drho_i/dt = m_j v.g             drho_j/dt = m_i v.g               (eq. 1)
+       du_i/dt   = -1/2 m_j v.A g      du_j/dt   = -1/2 m_i v.A g        (eq. 3)
+       L_i^ab    = -(m_j/rho_j) v^a g^b   L_j^ab = -(m_i/rho_i) v^a g^b  (eq. 5)
+       virial    = 1/2 r (x) f_i on each atom (as LAMMPS' ev_tally_xyz)
+     and the viscous heating m_i du_i + m_j du_j of the Pi term, m_i m_j Pi v.g.
+   The unit tests compare pair_eval and pair_rates, pair by pair, with the Eigen
+   reference (unittest/math/asph_pair_reference.h).
 
    Masked pairs: with in = false (the loop's lanes out of the cutoff, the self
    pair's lower triangle, a ghost pair of the other rank, padding) both kernel
-   sides are 0, and g, Ag, vg and vAg are exact zeros, so the caller adds every
-   lane's terms unconditionally.
+   sides are 0, g is an exact zero and so is every rate, so the loop adds every
+   lane's rates unconditionally.
 
-   The arithmetic is in the order of the loop's results: reordering it changes
-   them in the last bits (and which products the compiler fuses into FMAs).
+   Every function here is ASPH_PAIR_FN (asph_pair_fn.h). The arithmetic is in
+   the order of the loop's results: reordering it changes them in the last bits
+   (and which products the compiler fuses into FMAs).
 ------------------------------------------------------------------------- */
 
 #ifndef ASPHTRIBO_ASPH_PAIR_EVAL_H
 #define ASPHTRIBO_ASPH_PAIR_EVAL_H
 
+#include "asph_pair_fn.h"
 #include "asph_vexp.h"
-
-#include <cmath>
 
 namespace asphtribo {
 namespace paireval {
@@ -42,26 +48,78 @@ namespace paireval {
   // form of doc/pair_asph.md ("Artificial viscosity")
   enum class Visc { dissipative, paper };
 
-  // the per-atom values of one atom of the pair, in T. pair_eval reads an atom through
-  // these accessors only: the pair loop passes a view of its cluster block with the
-  // same accessors instead (pairloop::LaneSide), so that each load stays where its
-  // value is used (loaded up front, the values would take registers through the pair)
-  template <typename T> struct Side {
-    T gg_[6];    // G^T G, Voigt xx yy zz xy xz yz: |G r|^2 = r.(G^T G r), grad from G^T G r
-    T g_[9];     // G, row-major
-    T wn_;       // kernel_norm(alpha_W) det G: W(G r) = wn exp(-alpha_W |G r|^4)
-    T sr_[6];    // sigma/rho^2, Voigt
-    T c_;        // sound speed
-    T irho_;     // 1 / rho
-    T v_[3];     // velocity
-    T gg(int k) const { return gg_[k]; }
-    T g(int k) const { return g_[k]; }
-    T wn() const { return wn_; }
-    T sr(int k) const { return sr_[k]; }
-    T c() const { return c_; }
-    T irho() const { return irho_; }
-    T v(int k) const { return v_[k]; }
+  // ---------------------------------------------------------------- one atom
+
+  // the fields of an atom's record, each one value (a row of lanes in the loop's
+  // cluster blocks, which add the position after them)
+  enum {
+    G = 0,        // 9, G row-major
+    WN = 9,       // kernel_norm(alpha_W) det G: W(G r) = wn exp(-alpha_W |G r|^4)
+    SR = 10,      // 6, sigma/rho^2, Voigt xx yy zz xy xz yz
+    C = 16,       // sound speed
+    IRHO = 17,    // 1 / rho
+    M = 18,       // mass
+    MRHO = 19,    // mass / rho
+    V = 20,       // 3, velocity
+    GG = 23,      // 6, G^T G (Voigt): |G r|^2 = r.(G^T G r), grad from G^T G r
+    NSIDE = 29
   };
+
+  // how the pair reads an atom: the accessors of any record D with D::f(k), its field k
+  // (Side below; the pair loop's view of a lane of its blocks, pairloop::LaneSide, so
+  // that each load stays where its value is used)
+  template <class D, typename T> struct Fields {
+    ASPH_PAIR_FN T gg(int k) const { return rec().f(GG + k); }
+    ASPH_PAIR_FN T g(int k) const { return rec().f(G + k); }
+    ASPH_PAIR_FN T wn() const { return rec().f(WN); }
+    ASPH_PAIR_FN T sr(int k) const { return rec().f(SR + k); }
+    ASPH_PAIR_FN T c() const { return rec().f(C); }
+    ASPH_PAIR_FN T irho() const { return rec().f(IRHO); }
+    ASPH_PAIR_FN T m() const { return rec().f(M); }
+    ASPH_PAIR_FN T mrho() const { return rec().f(MRHO); }
+    ASPH_PAIR_FN T v(int k) const { return rec().f(V + k); }
+    ASPH_PAIR_FN const D &rec() const { return static_cast<const D &>(*this); }
+  };
+
+  // one atom's record, in T
+  template <typename T> struct Side : Fields<Side<T>, T> {
+    T field[NSIDE];
+    ASPH_PAIR_FN T f(int k) const { return field[k]; }
+  };
+
+  // the record of an atom from its per-atom values: G (row-major), det G, the kernel's
+  // normalisation kernel_norm(alpha_W), sigma/rho^2 (Voigt), c, rho, m, v
+  ASPH_PAIR_FN Side<double> prepare_side(const double *g, double detG, double norm,
+                                         const double *sr, double c, double rho, double m,
+                                         const double *v)
+  {
+    Side<double> s;
+    for (int k = 0; k < 9; ++k) s.field[G + k] = g[k];
+    s.field[WN] = norm * detG;
+    for (int k = 0; k < 6; ++k) s.field[SR + k] = sr[k];
+    s.field[C] = c;
+    s.field[IRHO] = 1.0 / rho;
+    s.field[M] = m;
+    s.field[MRHO] = m / rho;
+    for (int a = 0; a < 3; ++a) s.field[V + a] = v[a];
+    // G^T G, Voigt xx yy zz xy xz yz: (G^T G)_ab = sum_k G_ka G_kb
+    const int ab[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+    for (int k = 0; k < 6; ++k) {
+      const int a = ab[k][0], b = ab[k][1];
+      s.field[GG + k] = g[a] * g[b] + g[3 + a] * g[3 + b] + g[6 + a] * g[6 + b];
+    }
+    return s;
+  }
+
+  // a padding lane's record: finite (a pair with it stays finite), W = 0, G = I; the
+  // loop puts it far outside every cutoff, so its pairs are masked
+  ASPH_PAIR_FN Side<double> pad_side()
+  {
+    const double id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[6] = {0, 0, 0, 0, 0, 0};
+    return prepare_side(id, 0.0, 0.0, zero, 1.0, 1.0, 1.0, zero);
+  }
+
+  // ---------------------------------------------------------------- one pair
 
   template <typename T> struct Params {
     T alpha_W;    // eq. 10
@@ -72,7 +130,7 @@ namespace paireval {
   // the terms of one pair (symbols of the header comment)
   template <typename T> struct Terms {
     bool kernel;    // in, and |G r| <= eta_cut on i's or on j's side
-    T W;            // W_ij (the pair loop does not use it)
+    T W;            // W_ij (no rate uses it)
     T g[3];         // grad_i W_ij
     T v[3];         // v_ij = v_i - v_j
     T Pi;           // Pi_ij
@@ -81,9 +139,9 @@ namespace paireval {
     T vAg;          // v_ij . A_ij g
   };
 
-  template <typename T, Visc VISC, class SideI = Side<T>, class SideJ = Side<T>>
-  inline __attribute__((always_inline)) Terms<T>
-  pair_eval(bool in, T y0, T y1, T y2, const SideI &i, const SideJ &j, const Params<T> &p)
+  template <typename T, Visc VISC, class SideI, class SideJ>
+  ASPH_PAIR_FN Terms<T> pair_eval(bool in, T y0, T y1, T y2, const SideI &i, const SideJ &j,
+                                  const Params<T> &p)
   {
     constexpr bool PAPER = VISC == Visc::paper;
     Terms<T> t;
@@ -123,7 +181,7 @@ namespace paireval {
     // mu = v.eta / (|eta|^2 + eps^2) on both sides with one division
     const T di = e2i + p.eps2, dj = e2j + p.eps2, dij = T(1.0) / (di * dj);
     T mui = vei * dj * dij, muj = vej * di * dij;
-    if (!PAPER) mui = -std::fabs(mui), muj = -std::fabs(muj);
+    if (!PAPER) mui = -math::abs_of(mui), muj = -math::abs_of(muj);
     const T cij = T(0.5) * (i.c() + j.c());
     const T Pv = T(0.5) * ((-p.alpha_Pi * cij * mui + p.beta_Pi * mui * mui) * i.irho() +
                            (-p.alpha_Pi * cij * muj + p.beta_Pi * muj * muj) * j.irho());
@@ -142,6 +200,77 @@ namespace paireval {
     t.vg = vg;
     t.vAg = w0 * Ag0 + w1 * Ag1 + w2 * Ag2;
     return t;
+  }
+
+  // ---------------------------------------------------------------- its rates
+
+  // the accumulators of an atom, the rates a pair adds to. The loop sums those in
+  // [ADRHO, AV) in T over a few pairs first (precision mixed), the others in double
+  // pair by pair (so that f_j is exactly -f_i); the virial last (only the loop with
+  // the per-pair virial sums [AV, NACC))
+  enum {
+    AF = 0,       // 3, force (eq. 2; m dv/dt)
+    ADRHO = 3,    // drho/dt (eq. 1)
+    ADU = 4,      // du/dt (eq. 3)
+    AL = 5,       // 9, velocity gradient L, row-major (eq. 5)
+    AV = 14,      // 6, per-atom virial, Voigt xx yy zz xy xz yz
+    NACC = 20
+  };
+
+  // pair_rates hands each rate to a sink as it is made (in the order the pair loop adds
+  // them, so that each value is added and dropped early): add.add_i(k, x) adds x to
+  // accumulator k of atom i, add.add_j(k, x) to that of j, add.sub_j(k, x) subtracts it
+  // from that of j, add.add_heat(x) the viscous heating. Rates is the sink that keeps them (the unit tests); the loop's sink adds
+  // them to its sums (pairloop::LaneSums).
+  template <typename T> struct Rates {
+    T i[NACC];    // atom i's share, by accumulator
+    T j[NACC];    // atom j's, times wj
+    T heat;       // viscous heating of the sides weighted in: (1 + wj)/2 m_i m_j Pi v.g
+    ASPH_PAIR_FN void add_i(int k, T x) { i[k] = x; }
+    ASPH_PAIR_FN void add_j(int k, T x) { j[k] = x; }
+    ASPH_PAIR_FN void sub_j(int k, T x) { j[k] = -x; }
+    ASPH_PAIR_FN void add_heat(T x) { heat = x; }
+  };
+
+  // the rates of both atoms (header comment) of the pair with terms t (pair_eval) and
+  // separation y, into the sink add; wj weighs j's side (the loop: 0 where j is a ghost
+  // whose own rank adds this pair to it, newton off; otherwise 1)
+  template <typename T, class SideI, class SideJ, class Sink>
+  ASPH_PAIR_FN void pair_rates(const Terms<T> &t, T y0, T y1, T y2, const SideI &i,
+                               const SideJ &j, T wj, Sink &add)
+  {
+    const T mi = i.m(), mj = j.m(), mm = mj * mi, wmm = wj * mm;
+    // i: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
+    const T f0 = mm * t.Ag[0], f1 = mm * t.Ag[1], f2 = mm * t.Ag[2];
+    add.add_i(AF, f0), add.add_i(AF + 1, f1), add.add_i(AF + 2, f2);
+    add.add_i(ADRHO, mj * t.vg);
+    add.add_i(ADU, T(-0.5) * mj * t.vAg);
+    const T cLi = -j.mrho();
+    const T ci0 = cLi * t.v[0], ci1 = cLi * t.v[1], ci2 = cLi * t.v[2];
+    add.add_i(AL, ci0 * t.g[0]), add.add_i(AL + 1, ci0 * t.g[1]), add.add_i(AL + 2, ci0 * t.g[2]);
+    add.add_i(AL + 3, ci1 * t.g[0]), add.add_i(AL + 4, ci1 * t.g[1]), add.add_i(AL + 5, ci1 * t.g[2]);
+    add.add_i(AL + 6, ci2 * t.g[0]), add.add_i(AL + 7, ci2 * t.g[1]), add.add_i(AL + 8, ci2 * t.g[2]);
+    // m_i du_i + m_j du_j from the Pi term: 1/2 m_i m_j Pi v.g on each side
+    add.add_heat((T(0.5) + T(0.5) * wj) * mm * t.Pi * t.vg);
+    // j: the same with the masses swapped, the force with the opposite sign
+    // (f_i subtracted: the same value for both sides, converted to double once in
+    // precision mixed)
+    add.sub_j(AF, wj * f0), add.sub_j(AF + 1, wj * f1), add.sub_j(AF + 2, wj * f2);
+    add.add_j(ADRHO, wj * mi * t.vg);
+    add.add_j(ADU, wj * T(-0.5) * mi * t.vAg);
+    const T cLj = -wj * i.mrho();
+    const T cj0 = cLj * t.v[0], cj1 = cLj * t.v[1], cj2 = cLj * t.v[2];
+    add.add_j(AL, cj0 * t.g[0]), add.add_j(AL + 1, cj0 * t.g[1]), add.add_j(AL + 2, cj0 * t.g[2]);
+    add.add_j(AL + 3, cj1 * t.g[0]), add.add_j(AL + 4, cj1 * t.g[1]), add.add_j(AL + 5, cj1 * t.g[2]);
+    add.add_j(AL + 6, cj2 * t.g[0]), add.add_j(AL + 7, cj2 * t.g[1]), add.add_j(AL + 8, cj2 * t.g[2]);
+    // the virial: r (x) f_i, Voigt, half to each side
+    const T v0 = y0 * t.Ag[0], v1 = y1 * t.Ag[1], v2 = y2 * t.Ag[2], v3 = y0 * t.Ag[1],
+            v4 = y0 * t.Ag[2], v5 = y1 * t.Ag[2];
+    const T hi = T(0.5) * mm, hj = T(0.5) * wmm;
+    add.add_i(AV, hi * v0), add.add_i(AV + 1, hi * v1), add.add_i(AV + 2, hi * v2);
+    add.add_i(AV + 3, hi * v3), add.add_i(AV + 4, hi * v4), add.add_i(AV + 5, hi * v5);
+    add.add_j(AV, hj * v0), add.add_j(AV + 1, hj * v1), add.add_j(AV + 2, hj * v2);
+    add.add_j(AV + 3, hj * v3), add.add_j(AV + 4, hj * v4), add.add_j(AV + 5, hj * v5);
   }
 
 }    // namespace paireval

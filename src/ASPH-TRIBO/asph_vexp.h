@@ -16,18 +16,21 @@
    The float version (pair_style asph precision mixed) is the same construction:
    degree 7 (remainder < 6e-9 relative), magic 1.5 * 2^23, exponent bias 127, inputs
    clamped to -87; within 2 float ulp of the correctly rounded exp on [-87, 0].
+
+   Both are ASPH_PAIR_FN (asph_pair_fn.h): the pair evaluator calls them.
 ------------------------------------------------------------------------- */
 
 #ifndef ASPHTRIBO_VEXP_H
 #define ASPHTRIBO_VEXP_H
 
+#include "asph_pair_fn.h"
+
 #include <cstdint>
-#include <cstring>
 
 namespace asphtribo {
 namespace math {
 
-  inline double exp_nonpos(double x)
+  ASPH_PAIR_FN double exp_nonpos(double x)
   {
     constexpr double LOG2E = 1.4426950408889634074;
     constexpr double LN2_HI = 6.93147180369123816490e-01;    // 0x3fe62e42fee00000
@@ -52,15 +55,10 @@ namespace math {
     // 2^kd: kd + 1023 in [1, 1023] lands in the low bits of m; << 52 moves it into
     // the exponent field and shifts the magic's own bits out
     const double m = kd + (MAGIC + 1023.0);
-    std::uint64_t bits;
-    std::memcpy(&bits, &m, sizeof bits);
-    bits <<= 52;
-    double s;
-    std::memcpy(&s, &bits, sizeof s);
-    return p * s;
+    return p * double_of(bits_of(m) << 52);
   }
 
-  inline float exp_nonpos(float x)
+  ASPH_PAIR_FN float exp_nonpos(float x)
   {
     constexpr float LOG2E = 1.44269504f;
     constexpr float LN2_HI = 0.693145752f;    // 0x3f317200: k LN2_HI exact for |k| < 2^8
@@ -77,12 +75,7 @@ namespace math {
     const float p = 1.0f + (r + r2 * ((a23 + a45 * r2) + a67 * r4));
     // 2^kd: kd + 127 in [1, 127] in the low bits of m, << 23 into the exponent field
     const float m = kd + (MAGIC + 127.0f);
-    std::uint32_t bits;
-    std::memcpy(&bits, &m, sizeof bits);
-    bits <<= 23;
-    float sc;
-    std::memcpy(&sc, &bits, sizeof sc);
-    return p * sc;
+    return p * float_of(bits_of(m) << 23);
   }
 
 }    // namespace math

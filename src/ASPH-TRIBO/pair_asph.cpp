@@ -11,6 +11,7 @@
 #include "asph_files.h"
 #include "asph_layout.h"
 #include "asph_math.h"
+#include "asph_pair_eval.h"
 #include "asph_pair_math.h"
 #include "pair_asph_cluster.h"
 #include "pair_asph_dispatch.h"
@@ -42,6 +43,7 @@
 using namespace LAMMPS_NS;
 namespace am = asphtribo::math;
 namespace pm = asphtribo::pairmath;
+namespace pe = asphtribo::paireval;
 namespace pp = asphtribo::params;
 namespace pk = asphtribo::pairloop;
 using am::Mat3;
@@ -273,8 +275,9 @@ void PairASPH::pack_atoms(double norm)
   for (int c = 0; c < nclus; ++c) {
     double *blk = cdata + (size_t) c * pk::NF * pk::LANES;
     pk::pack_cluster(*clist, c, blk, [&](double *b, int l, int i) {
-      pk::pack_atom(b, l, x[i], vest[i], gmat[i], norm * detG[i], sr[i], csound[i], rho[i],
-                    mass[type[i]]);
+      pk::pack_atom(b, l, x[i],
+                    pe::prepare_side(gmat[i], detG[i], norm, sr[i], csound[i], rho[i],
+                                     mass[type[i]], vest[i]));
       return x[i];
     });
     if (mixed) pk::to_float_block(blk, cdataf + (size_t) c * pk::NF * pk::LANES);

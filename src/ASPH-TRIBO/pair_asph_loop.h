@@ -1,9 +1,10 @@
 /* -*- c++ -*- ----------------------------------------------------------
    ASPH-TRIBO: the hot loop of pair_style asph, over cluster pairs.
 
-   The physics of a pair is paireval::pair_eval (asph_pair_eval.h), called for
-   every lane of a vectorised pass; this file holds the cluster iteration, the
-   lane masks, the passes and the accumulation of the pair terms. Atoms
+   The physics of a pair, and what one atom's record holds, is asph_pair_eval.h:
+   paireval::pair_rates is called for every lane of a vectorised pass and returns
+   the pair's rates of both atoms; this file holds the cluster blocks, the
+   cluster iteration, the lane masks, the passes and the sums of those rates. Atoms
    are grouped into clusters of LANES spatially close atoms of one type
    (pair_asph_cluster.h); a cluster's per-atom records are stored field by field
    (structure of arrays, LANES lanes per field), so one i atom against one j
@@ -38,7 +39,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
-#include <initializer_list>
 #include <type_traits>
 
 namespace asphtribo {
@@ -46,55 +46,34 @@ namespace pairloop {
 
   constexpr int LANES = 8;    // atoms per cluster, the lanes of one pass (R = 1)
 
-  // fields of a per-atom record (each a row of LANES lanes in a cluster block)
-  enum {
-    G = 0,        // 9, row-major G
-    WN = 9,       // kernel_norm(alpha_W) det G
-    SR = 10,      // 6, sigma/rho^2, Voigt xx yy zz xy xz yz
-    C = 16,       // sound speed
-    IRHO = 17,    // 1 / rho
-    M = 18,       // mass
-    MRHO = 19,    // mass / rho
-    X = 20,       // 3
-    V = 23,       // 3, vest
-    GG = 26,      // 6, G^T G (Voigt): |G r|^2 = r.(G^T G r), grad from G^T G r
-    NF = 32
-  };
-  // per-atom accumulators; AV: the per-atom virial (6, Voigt xx yy zz xy xz yz, half of
-  // each pair's r f to each side, as ev_tally_xyz), written only by the loop with VIRIAL
-  enum { AF = 0, ADRHO = 3, ADU = 4, AL = 5, AV = 14, NACC = 20 };
+  // fields of a cluster block, each a row of LANES lanes: an atom's record (the fields
+  // of paireval::Side, [0, NSIDE)), then its position
+  enum { X = paireval::NSIDE, NF = X + 3 };
+  // the accumulators per atom, by lane (paireval's rates; AV, the per-atom virial, is
+  // written only by the loop with VIRIAL)
+  using paireval::AF;
+  using paireval::ADRHO;
+  using paireval::ADU;
+  using paireval::AL;
+  using paireval::AV;
+  using paireval::NACC;
 
   // field f of lane l of cluster c
   inline std::size_t at(int c, int f, int l) { return ((std::size_t) c * NF + f) * LANES + l; }
   inline std::size_t acc_at(int c, int k, int l) { return ((std::size_t) c * NACC + k) * LANES + l; }
 
-  // the record of atom (lane l of the block at blk)
-  inline void pack_atom(double *blk, int l, const double *x, const double *v, const double *g,
-                        double wn, const double *sr, double c, double rho, double m)
+  // lane l of the block at blk: the atom's record s (paireval::prepare_side) at x
+  inline void pack_atom(double *blk, int l, const double *x, const paireval::Side<double> &s)
   {
-    for (int k = 0; k < 9; ++k) blk[(G + k) * LANES + l] = g[k];
-    blk[WN * LANES + l] = wn;
-    for (int k = 0; k < 6; ++k) blk[(SR + k) * LANES + l] = sr[k];
-    blk[C * LANES + l] = c;
-    blk[IRHO * LANES + l] = 1.0 / rho;
-    blk[M * LANES + l] = m;
-    blk[MRHO * LANES + l] = m / rho;
-    for (int a = 0; a < 3; ++a) blk[(X + a) * LANES + l] = x[a], blk[(V + a) * LANES + l] = v[a];
-    const int ab[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-    for (int k = 0; k < 6; ++k) {
-      const int a = ab[k][0], b = ab[k][1];
-      blk[(GG + k) * LANES + l] = g[a] * g[b] + g[3 + a] * g[3 + b] + g[6 + a] * g[6 + b];
-    }
+    for (int k = 0; k < paireval::NSIDE; ++k) blk[k * LANES + l] = s.field[k];
+    for (int a = 0; a < 3; ++a) blk[(X + a) * LANES + l] = x[a];
   }
 
-  // a padding lane: finite, far from everything (outside every cutoff), W = 0
+  // a padding lane: paireval::pad_side, far from everything (outside every cutoff)
   inline void pack_pad(double *blk, int l)
   {
-    for (int f = 0; f < NF; ++f) blk[f * LANES + l] = 0.0;
-    for (int k : {0, 4, 8}) blk[(G + k) * LANES + l] = 1.0;
-    for (int k = 0; k < 3; ++k) blk[(GG + k) * LANES + l] = 1.0;
-    blk[C * LANES + l] = blk[IRHO * LANES + l] = blk[M * LANES + l] = blk[MRHO * LANES + l] = 1.0;
-    for (int a = 0; a < 3; ++a) blk[(X + a) * LANES + l] = 1.0e10;
+    const double far[3] = {1.0e10, 1.0e10, 1.0e10};
+    pack_atom(blk, l, far, paireval::pad_side());
   }
 
   // the float copy of a packed block (precision mixed): every field rounded once
@@ -157,18 +136,12 @@ namespace pairloop {
     return p;
   }
 
-  // one lane's atom of a cluster block, for pair_eval (the accessors of paireval::Side):
-  // field f at q[f * FS]
-  template <typename T, int FS> struct LaneSide {
+  // one lane's atom of a cluster block, for pair_rates (the accessors of
+  // paireval::Fields): field k at q[k * FS]
+  template <typename T, int FS> struct LaneSide : paireval::Fields<LaneSide<T, FS>, T> {
     const T *q;
-    T f(int k) const { return q[k * FS]; }
-    T gg(int k) const { return f(GG + k); }
-    T g(int k) const { return f(G + k); }
-    T wn() const { return f(WN); }
-    T sr(int k) const { return f(SR + k); }
-    T c() const { return f(C); }
-    T irho() const { return f(IRHO); }
-    T v(int k) const { return f(V + k); }
+    explicit LaneSide(const T *p) : q(p) {}
+    ASPH_PAIR_FN T f(int k) const { return q[k * FS]; }
   };
 
   struct Counts {
@@ -190,12 +163,45 @@ namespace pairloop {
     bool rule;        // the ghost rule is tested per lane (newton on)
   };
 
+  // the sink of paireval::pair_rates for lane l of a pass: the i sums ib[k][l], or
+  // iq[(k - ADRHO) * P] for k in [ADRHO, AV); the j sums jd[k * P], or jq[(k - ADRHO) * P];
+  // the viscous heating into heat. Sums from NA on (the virial, without VIRIAL) are not kept.
+  template <int NA, int P, typename T, typename TQ> struct LaneSums {
+    double (&ib)[NA][P];
+    int l;
+    TQ *__restrict iq;
+    double *__restrict jd;
+    TQ *__restrict jq;
+    double &heat;
+    inline __attribute__((always_inline)) void add_i(int k, T x)
+    {
+      if (k >= ADRHO && k < AV)
+        iq[(k - ADRHO) * P] += x;
+      else if (k < NA)
+        ib[k][l] += x;
+    }
+    inline __attribute__((always_inline)) void add_j(int k, T x)
+    {
+      if (k >= ADRHO && k < AV)
+        jq[(k - ADRHO) * P] += x;
+      else if (k < NA)
+        jd[k * P] += x;
+    }
+    inline __attribute__((always_inline)) void sub_j(int k, T x)
+    {
+      if (k >= ADRHO && k < AV)
+        jq[(k - ADRHO) * P] -= x;
+      else if (k < NA)
+        jd[k * P] -= x;
+    }
+    inline __attribute__((always_inline)) void add_heat(T x) { heat += x; }
+  };
+
   // One pass: the i atom a (R = 2: atoms a, a + 1) against the P lanes of a j cluster.
   // Masks the lanes (cutoff, the self pair's triangle, the ghost rule, R = 2: an i atom
-  // past na), evaluates every lane's pair (pair_eval: masked lanes give exact zeros) and
-  // adds its terms, times the partner's mass, to the i sums ib / ibq and the j sums
-  // jdl / jql (field k of lane l at k * P + l). Per-pair term: paireval::Terms, and here
-  // its accumulation on both sides (doc/internals.md, "The pair loop").
+  // past na), takes every lane's rates of both atoms (paireval::pair_rates: masked lanes
+  // give exact zeros) and adds them to the i sums ib / ibq and the j sums jdl / jql (sum
+  // k of lane l at k * P + l; the force and the virial in double, [ADRHO, AV) in TQ).
   // i field f of lane l: isrc[f * IS + l * IL], coordinate k: ix[k * IS + l * IL];
   // j field f: jsl[f * P + l], coordinate k: jxl[k * P + l].
   template <int NEWTON, bool VIRIAL, paireval::Visc VISC, typename T, int R, typename TQ,
@@ -207,16 +213,15 @@ namespace pairloop {
             TQ *__restrict jql, double (&lsum)[3][P], const paireval::Params<T> &prm)
   {
     constexpr int IS = R > 1 ? P : LANES, IL = R > 1 ? 1 : 0;
-    constexpr bool MIX = sizeof(T) < sizeof(double);
-    constexpr int QU = ADU - ADRHO, QL = AL - ADRHO;    // du and L as offsets from drho
     const double cs = cp.cs, wcount = cp.wcount;
-    const bool rule = cp.rule, ghost = cp.ghost;
+    const bool rule = cp.rule;
+    // j's side where this rank adds it: a ghost j without newton gets nothing, its own
+    // rank computes the pair again
+    const T jw = (NEWTON || !cp.ghost) ? T(1.0) : T(0.0);
     // the self pair's upper triangle, compared in doubles: an int lane test
     // would make GCC pick 16 lanes (int width) for an 8-lane loop, i.e. none
     const double lmin = cp.self ? a + 0.5 : -(double) LANES;
     const double imax = na - a - 0.5;    // R > 1: lanes of an i atom past na are off
-    auto I = [isrc](int f, int l) -> T { return isrc[f * IS + l * IL]; };
-    auto J = [jsl](int f, int l) -> T { return jsl[f * P + l]; };
     // the lane count as a compile-time constant, so that the lane loop is vectorised
     // in every instance (doc/performance.md section 5)
     constexpr int nl = P;
@@ -232,66 +237,17 @@ namespace pairloop {
           (xj0 > xi0) | ((xj0 == xi0) & ((xj1 > xi1) | ((xj1 == xi1) & (xj2 >= xi2))));
       const bool m = (rsq < cs) & (DLANE[l] > lmin) & (!rule | above) &
           (R == 1 || IOFF[l] < imax);
-      const T y0 = x0, y1 = x1, y2 = x2;    // the separation in T
       // (this store before pair_eval's loads: otherwise GCC sinks the loads that only a
       // kernel side within its cut uses into branches, and vectorises no lane loop
       // but AVX-512's, which has masked loads)
       lsum[0][l] += m ? wcount : 0.0;
-      const paireval::Terms<T> t = paireval::pair_eval<T, VISC>(
-          m, y0, y1, y2, LaneSide<T, IS>{isrc + l * IL}, LaneSide<T, P>{jsl + l}, prm);
+      const T y0 = x0, y1 = x1, y2 = x2;    // the separation in T
+      const LaneSide<T, IS> si(isrc + l * IL);
+      const LaneSide<T, P> sj(jsl + l);
+      const paireval::Terms<T> t = paireval::pair_eval<T, VISC>(m, y0, y1, y2, si, sj, prm);
       lsum[1][l] += t.kernel ? wcount : 0.0;
-      const T gg0 = t.g[0], gg1 = t.g[1], gg2 = t.g[2];
-      const T w0 = t.v[0], w1 = t.v[1], w2 = t.v[2];
-      const T Ag0 = t.Ag[0], Ag1 = t.Ag[1], Ag2 = t.Ag[2];
-      const T vg = t.vg, vAg = t.vAg;
-      const T mi = I(M, l), mjm = J(M, l), mrhoi = I(MRHO, l);
-      // i side: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
-      // (mixed: the pair's force m_i m_j A g itself, so that j gets exactly minus
-      // what i gets; double multiplies the i sum by m_i once, in reduce_i)
-      ib[AF][l] += (MIX ? mi * mjm : mjm) * Ag0;
-      ib[AF + 1][l] += (MIX ? mi * mjm : mjm) * Ag1;
-      ib[AF + 2][l] += (MIX ? mi * mjm : mjm) * Ag2;
-      TQ *__restrict iq = ibq + l;    // iq[(k - ADRHO) * P]: i sum k in [ADRHO, AV)
-      iq[0] += mjm * vg;
-      iq[QU * P] += T(-0.5) * mjm * vAg;
-      const T cL = -J(MRHO, l);
-      iq[QL * P] += cL * w0 * gg0, iq[(QL + 1) * P] += cL * w0 * gg1;
-      iq[(QL + 2) * P] += cL * w0 * gg2, iq[(QL + 3) * P] += cL * w1 * gg0;
-      iq[(QL + 4) * P] += cL * w1 * gg1, iq[(QL + 5) * P] += cL * w1 * gg2;
-      iq[(QL + 6) * P] += cL * w2 * gg0, iq[(QL + 7) * P] += cL * w2 * gg1;
-      iq[(QL + 8) * P] += cL * w2 * gg2;
-      // j side (masked lanes add zeros; a ghost j without newton gets nothing,
-      // its own rank computes the pair again)
-      const T mm = mjm * mi;
-      const T jw = (NEWTON || !ghost) ? T(1.0) : T(0.0);
-      // viscous heating of the pair, m_i du_i + m_j du_j from the Pi term alone:
-      // mm Pi vg / 2 on each side (the j side only where this rank adds it)
-      lsum[2][l] += (T(0.5) + T(0.5) * jw) * mm * t.Pi * vg;
-      double *__restrict jd = jdl + l;
-      TQ *__restrict jq = jql + l;    // jq[(k - ADRHO) * P]: j sum k in [ADRHO, AV)
-      jd[AF * P] -= jw * mm * Ag0;
-      jd[(AF + 1) * P] -= jw * mm * Ag1;
-      jd[(AF + 2) * P] -= jw * mm * Ag2;
-      jq[0] += jw * mi * vg;
-      jq[QU * P] += jw * T(-0.5) * mi * vAg;
-      const T c0 = -jw * mrhoi * w0, c1 = -jw * mrhoi * w1, c2 = -jw * mrhoi * w2;
-      jq[QL * P] += c0 * gg0, jq[(QL + 1) * P] += c0 * gg1;
-      jq[(QL + 2) * P] += c0 * gg2, jq[(QL + 3) * P] += c1 * gg0;
-      jq[(QL + 4) * P] += c1 * gg1, jq[(QL + 5) * P] += c1 * gg2;
-      jq[(QL + 6) * P] += c2 * gg0, jq[(QL + 7) * P] += c2 * gg1;
-      jq[(QL + 8) * P] += c2 * gg2;
-      if constexpr (VIRIAL) {
-        // r (x) f of the pair, f = m_i m_j Ag on i; half to each side (the i side
-        // times m_i below), the j side where this rank adds it (ev_tally_xyz)
-        const T v0 = y0 * Ag0, v1 = y1 * Ag1, v2 = y2 * Ag2, v3 = y0 * Ag1, v4 = y0 * Ag2,
-                v5 = y1 * Ag2;
-        const T hi_ = T(0.5) * mjm, hj = T(0.5) * jw * mm;
-        ib[AV][l] += hi_ * v0, ib[AV + 1][l] += hi_ * v1, ib[AV + 2][l] += hi_ * v2;
-        ib[AV + 3][l] += hi_ * v3, ib[AV + 4][l] += hi_ * v4, ib[AV + 5][l] += hi_ * v5;
-        jd[AV * P] += hj * v0, jd[(AV + 1) * P] += hj * v1;
-        jd[(AV + 2) * P] += hj * v2, jd[(AV + 3) * P] += hj * v3;
-        jd[(AV + 4) * P] += hj * v4, jd[(AV + 5) * P] += hj * v5;
-      }
+      LaneSums<NA, P, T, TQ> sums{ib, l, ibq + l, jdl + l, jql + l, lsum[2][l]};
+      paireval::pair_rates(t, y0, y1, y2, si, sj, jw, sums);
     }
   }
 
@@ -420,20 +376,16 @@ namespace pairloop {
     }
   }
 
-  // the i side of cluster A, summed over the lanes, into its accumulators ai (force =
-  // m a: init_style insists on units where ftm2v = 1; double multiplies the force and
-  // the virial by m_i here, mixed has it in each pair's force)
-  template <bool MIX, int R, int NA, class IA>
-  inline __attribute__((always_inline)) void reduce_i(double *ai, const double *pa, int na,
-                                                      const IA &ia)
+  // the i side of cluster A, summed over the lanes, into its accumulators ai
+  template <int R, int NA, class IA>
+  inline __attribute__((always_inline)) void reduce_i(double *ai, int na, const IA &ia)
   {
     for (int a = 0; a < na; ++a) {
-      const double mi = pa[M * LANES + a];
       const int p = a / R, h = a % R;
       for (int k = 0; k < NA; ++k) {
         double sum = 0.0;
         for (int l = 0; l < LANES; ++l) sum += ia[p][k][h * LANES + l];
-        ai[k * LANES + a] += ((k < ADRHO && !MIX) || k >= AV ? mi : 1.0) * sum;
+        ai[k * LANES + a] += sum;
       }
     }
   }
@@ -452,7 +404,7 @@ namespace pairloop {
   // (pick_passes, or pass_reaches per pass: which each loop uses, the faster one,
   // doc/performance.md section 5).
   // The results do not depend on R or PICK beyond round-off (R) and not at all (PICK).
-  // The pairs' physics is paireval::pair_eval (asph_pair_eval.h), called by lane_pass.
+  // The pairs' physics is paireval::pair_rates (asph_pair_eval.h), called by lane_pass.
 
   template <int NEWTON, int PAPER, bool VIRIAL, typename T = double, int R = 1,
             bool PICK = true>
@@ -579,7 +531,7 @@ namespace pairloop {
         if constexpr (MIX)
           if ((q - qb) % QFLUSH == QFLUSH - 1 || q == qe - 1) flush_i<R, T>(qrun, ia, iaq);
       }
-      reduce_i<MIX, R, NA>(acc + (std::size_t) A * NACC * LANES, pa, na, ia);
+      reduce_i<R, NA>(acc + (std::size_t) A * NACC * LANES, na, ia);
     }
     double sum[3] = {0.0, 0.0, 0.0};
     for (int k = 0; k < 3; ++k)

@@ -135,9 +135,10 @@ Rates cluster_loop(const Atoms &a, double cut, bool paper, bool virial, bool mix
       const double p = am::eos_pressure(H_CR, a.rho[i], a.u[i]);
       double sr[6];
       asphtribo::pairmath::stress_over_rho2_sym6(p, &a.s[6 * i], a.rho[i], sr);
-      pk::pack_atom(b, l, &a.x[3 * i], &a.v[3 * i], &a.g[9 * i],
-                    kp.norm * am::load_mat9(&a.g[9 * i]).determinant(), sr,
-                    am::eos_sound_speed(H_CR, a.rho[i], p), a.rho[i], a.m[i]);
+      pk::pack_atom(b, l, &a.x[3 * i],
+                    asphtribo::paireval::prepare_side(
+                        &a.g[9 * i], am::load_mat9(&a.g[9 * i]).determinant(), kp.norm, sr,
+                        am::eos_sound_speed(H_CR, a.rho[i], p), a.rho[i], a.m[i], &a.v[3 * i]));
       return &a.x[3 * i];
     });
     pk::to_float_block(blk, &cdataf[(std::size_t) c * pk::NF * pk::LANES]);

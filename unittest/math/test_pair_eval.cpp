@@ -1,8 +1,9 @@
 // Unit test of the pair evaluator of pair_style asph (asph_pair_eval.h), pair by pair,
-// against the Eigen reference (asph_pair_reference.h): the kernel and its gradient on
-// both sides, the artificial viscosity in both forms, A_ij g and the pair's dv, drho, du
-// and L on both atoms, in double and in float (precision mixed). No LAMMPS. Each test
-// states the bug it catches.
+// against the Eigen reference (asph_pair_reference.h): an atom's record (prepare_side),
+// the kernel and its gradient on both sides, the artificial viscosity in both forms,
+// A_ij g, and the pair's rates of both atoms (pair_rates: f, drho, du, L, the virial
+// and the viscous heating), in double and in float (precision mixed). No LAMMPS. Each
+// test states the bug it catches.
 
 #include "asph_pair_eval.h"
 #include "asph_pair_reference.h"
@@ -48,22 +49,19 @@ Atom random_atom(std::mt19937 &gen)
   return a;
 }
 
-// the evaluator's side of an atom, rounded to T
+const int VOIGT[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+
+// the evaluator's record of an atom (prepare_side), rounded to T
 template <typename T> pe::Side<T> side(const Atom &a, double norm)
 {
-  const Mat3 gg = a.G.transpose() * a.G;
-  const int ab[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-  pe::Side<T> s;
-  for (int k = 0; k < 6; ++k) {
-    s.gg_[k] = T(gg(ab[k][0], ab[k][1]));
-    s.sr_[k] = T(a.sr(ab[k][0], ab[k][1]));
-  }
-  for (int k = 0; k < 9; ++k) s.g_[k] = T(a.G(k / 3, k % 3));
-  s.wn_ = T(norm * a.G.determinant());
-  s.c_ = T(a.c);
-  s.irho_ = T(1.0 / a.rho);
-  for (int k = 0; k < 3; ++k) s.v_[k] = T(a.v[k]);
-  return s;
+  double g[9], sr[6], v[3];
+  for (int k = 0; k < 9; ++k) g[k] = a.G(k / 3, k % 3);
+  for (int k = 0; k < 6; ++k) sr[k] = a.sr(VOIGT[k][0], VOIGT[k][1]);
+  for (int k = 0; k < 3; ++k) v[k] = a.v[k];
+  const pe::Side<double> s = pe::prepare_side(g, a.G.determinant(), norm, sr, a.c, a.rho, a.m, v);
+  pe::Side<T> t;
+  for (int k = 0; k < pe::NSIDE; ++k) t.field[k] = T(s.field[k]);
+  return t;
 }
 
 double abs_norm(const Mat3 &A, const Vec3 &g) { return (A.cwiseAbs() * g.cwiseAbs()).norm(); }
@@ -112,6 +110,10 @@ template <typename T, pe::Visc VISC> void compare_pairs(double tol)
 
     const pe::Terms<T> t =
         pe::pair_eval<T, VISC>(true, y[0], y[1], y[2], side<T>(i, kp.norm), side<T>(j, kp.norm), prm);
+    // its rates, both sides weighted in (wj = 1) and j's side off (wj = 0)
+    pe::Rates<T> pr, pr0;
+    pe::pair_rates(t, y[0], y[1], y[2], side<T>(i, kp.norm), side<T>(j, kp.norm), T(1.0), pr);
+    pe::pair_rates(t, y[0], y[1], y[2], side<T>(i, kp.norm), side<T>(j, kp.norm), T(0.0), pr0);
 
     const bool ini = si.eta2 <= kp.eta_cut * kp.eta_cut, inj = sj.eta2 <= kp.eta_cut * kp.eta_cut;
     in_kernel += ini || inj;
@@ -126,6 +128,8 @@ template <typename T, pe::Visc VISC> void compare_pairs(double tol)
       EXPECT_EQ(t.W, T(0.0));
       for (int d = 0; d < 3; ++d) EXPECT_EQ(t.g[d], T(0.0)) << "pair " << n;
       EXPECT_EQ(t.Pi * t.vg, T(0.0));
+      for (int q = 0; q < pe::NACC; ++q) EXPECT_EQ(pr.i[q] == T(0.0) && pr.j[q] == T(0.0), true) << q;
+      EXPECT_EQ(pr.heat, T(0.0));
       continue;
     }
 
@@ -143,32 +147,51 @@ template <typename T, pe::Visc VISC> void compare_pairs(double tol)
     // A_ij g, scaled by |sr_i| + |sr_j| + |Pi| (entry-wise) times |g|
     const Mat3 Aabs = i.sr.cwiseAbs() + j.sr.cwiseAbs() + std::fabs(Pi) * Mat3::Identity();
     const double sAg = abs_norm(Aabs, k.gradW);
-    // the pair's rates of both atoms from the terms, as the loop forms them
-    const Vec3 Ag(t.Ag[0], t.Ag[1], t.Ag[2]);
-    const Vec3 fi = am::pair_accel(j.m, A, k.gradW), fj = -am::pair_accel(i.m, A, k.gradW);
+    for (int d = 0; d < 3; ++d) expect_near_scaled(t.Ag[d], (A * k.gradW)[d], sAg, tol, "A g", n);
+    // the pair's rates of both atoms
+    const double mm = i.m * j.m;
+    const Vec3 fi = i.m * am::pair_accel(j.m, A, k.gradW);
     for (int d = 0; d < 3; ++d) {
-      expect_near_scaled(j.m * Ag[d], fi[d], j.m * sAg, tol, "dv_i/dt", n);
-      expect_near_scaled(-i.m * Ag[d], fj[d], i.m * sAg, tol, "dv_j/dt", n);
+      expect_near_scaled(pr.i[pe::AF + d], fi[d], mm * sAg, tol, "f_i", n);
+      EXPECT_EQ(pr.j[pe::AF + d], -pr.i[pe::AF + d]) << "f_j = -f_i, pair " << n;
     }
     // v_ij's scale is |v_i| + |v_j|: the evaluator takes v_i and v_j rounded to T, and
     // their difference loses what the rounding left where they nearly cancel
     const Vec3 vabs = i.v.cwiseAbs() + j.v.cwiseAbs();
     const double sv = vabs.dot(k.gradW.cwiseAbs());
-    expect_near_scaled(j.m * t.vg, am::pair_drho(j.m, vij, k.gradW), j.m * sv, tol, "drho_i/dt", n);
-    expect_near_scaled(i.m * t.vg, am::pair_drho(i.m, vij, k.gradW), i.m * sv, tol, "drho_j/dt", n);
+    expect_near_scaled(pr.i[pe::ADRHO], am::pair_drho(j.m, vij, k.gradW), j.m * sv, tol,
+                       "drho_i/dt", n);
+    expect_near_scaled(pr.j[pe::ADRHO], am::pair_drho(i.m, vij, k.gradW), i.m * sv, tol,
+                       "drho_j/dt", n);
     const double svAg = (vabs.transpose() * Aabs * k.gradW.cwiseAbs())(0);
-    expect_near_scaled(T(-0.5) * T(j.m) * t.vAg, am::pair_du(j.m, vij, A, k.gradW), 0.5 * j.m * svAg,
-                       tol, "du_i/dt", n);
-    expect_near_scaled(T(-0.5) * T(i.m) * t.vAg, am::pair_du(i.m, vij, A, k.gradW), 0.5 * i.m * svAg,
-                       tol, "du_j/dt", n);
+    expect_near_scaled(pr.i[pe::ADU], am::pair_du(j.m, vij, A, k.gradW), 0.5 * j.m * svAg, tol,
+                       "du_i/dt", n);
+    expect_near_scaled(pr.j[pe::ADU], am::pair_du(i.m, vij, A, k.gradW), 0.5 * i.m * svAg, tol,
+                       "du_j/dt", n);
     const Mat3 Li = am::pair_velgrad(j.m, j.rho, vij, k.gradW);
     const Mat3 Lj = am::pair_velgrad(i.m, i.rho, vij, k.gradW);
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
         const double s = vabs[a] * sg;
-        expect_near_scaled(-(j.m / j.rho) * t.v[a] * t.g[b], Li(a, b), j.m / j.rho * s, tol, "L_i", n);
-        expect_near_scaled(-(i.m / i.rho) * t.v[a] * t.g[b], Lj(a, b), i.m / i.rho * s, tol, "L_j", n);
+        expect_near_scaled(pr.i[pe::AL + 3 * a + b], Li(a, b), j.m / j.rho * s, tol, "L_i", n);
+        expect_near_scaled(pr.j[pe::AL + 3 * a + b], Lj(a, b), i.m / i.rho * s, tol, "L_j", n);
       }
+    // the virial: half of r (x) f_i on each atom
+    for (int k6 = 0; k6 < 6; ++k6) {
+      const int a = VOIGT[k6][0], b = VOIGT[k6][1];
+      const double want = 0.5 * rt[a] * fi[b], scale = 0.5 * std::fabs(rt[a]) * mm * sAg;
+      expect_near_scaled(pr.i[pe::AV + k6], want, scale, tol, "virial of i", n);
+      expect_near_scaled(pr.j[pe::AV + k6], want, scale, tol, "virial of j", n);
+    }
+    // the viscous heating m_i du_i + m_j du_j of the Pi term
+    expect_near_scaled(pr.heat, mm * Pi * vij.dot(k.gradW), mm * (std::fabs(Pi) + sPi) * sv, tol,
+                       "viscous heating", n);
+    // wj = 0: j's side nothing, i's the same, half the heating
+    for (int q = 0; q < pe::NACC; ++q) {
+      EXPECT_EQ(pr0.j[q], T(0.0)) << "rate " << q << " of j with wj = 0, pair " << n;
+      EXPECT_EQ(pr0.i[q], pr.i[q]) << "rate " << q << " of i with wj = 0, pair " << n;
+    }
+    EXPECT_EQ(pr0.heat, T(0.5) * pr.heat);
   }
   // the sample covers both kernels, one side only, none, and both viscosity branches
   EXPECT_GT(in_kernel, npairs / 4);
@@ -225,5 +248,39 @@ TEST(PairEval, MaskedPairAddsExactZeros)
     if (!paper) {
       EXPECT_EQ(t.Pi, 0.0);
     }
+    pe::Rates<double> r;
+    pe::pair_rates(t, 0.3, -0.2, 0.1, si, sj, 1.0, r);
+    for (int q = 0; q < pe::NACC; ++q) {
+      EXPECT_EQ(r.i[q], 0.0) << q;
+      EXPECT_EQ(r.j[q], 0.0) << q;
+    }
+    EXPECT_EQ(r.heat, 0.0);
   }
+}
+
+// Catches: an atom's record (prepare_side) with a wrong G^T G, normalisation, 1/rho or
+// m/rho, a field in the wrong place, and a padding record that is not finite with W = 0
+// (a padding lane's pairs must add exact zeros).
+TEST(PairEval, PrepareSideAndPadding)
+{
+  const am::KernelParams kp = am::kernel_params(ALPHA_W);
+  std::mt19937 gen(34u);
+  const Atom a = random_atom(gen);
+  const pe::Side<double> s = side<double>(a, kp.norm);
+  const Mat3 gg = a.G.transpose() * a.G;
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_NEAR(s.gg(k), gg(VOIGT[k][0], VOIGT[k][1]), 1e-15) << k;
+    EXPECT_EQ(s.sr(k), a.sr(VOIGT[k][0], VOIGT[k][1])) << k;
+  }
+  for (int k = 0; k < 9; ++k) EXPECT_EQ(s.g(k), a.G(k / 3, k % 3)) << k;
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(s.v(k), a.v[k]) << k;
+  EXPECT_DOUBLE_EQ(s.wn(), kp.norm * a.G.determinant());
+  EXPECT_EQ(s.c(), a.c);
+  EXPECT_DOUBLE_EQ(s.irho(), 1.0 / a.rho);
+  EXPECT_EQ(s.m(), a.m);
+  EXPECT_DOUBLE_EQ(s.mrho(), a.m / a.rho);
+  const pe::Side<double> pad = pe::pad_side();
+  EXPECT_EQ(pad.wn(), 0.0);
+  for (int k = 0; k < pe::NSIDE; ++k) EXPECT_TRUE(std::isfinite(pad.f(k))) << k;
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(pad.gg(k), k < 3 ? 1.0 : 0.0) << k;
 }
