@@ -220,13 +220,20 @@ namespace paireval {
   // pair_rates hands each rate to a sink as it is made (in the order the pair loop adds
   // them, so that each value is added and dropped early): add.add_i(k, x) adds x to
   // accumulator k of atom i, add.add_j(k, x) to that of j, add.sub_j(k, x) subtracts it
-  // from that of j, add.add_heat(x) the viscous heating. Rates is the sink that keeps them (the unit tests); the loop's sink adds
-  // them to its sums (pairloop::LaneSums).
+  // from that of j, add.add_heat(x) the viscous heating; add.add_i_mi(k, mi, x) adds
+  // m_i x to i's (a sink that sums one atom i's pairs may multiply by m_i once, at the
+  // end). Sink::SHARED_FORCE: the force is made once for both atoms, so that j gets
+  // exactly minus what i gets (the float sums of precision mixed, where f_i is converted
+  // to double once); otherwise each side's force is its own product, which the compiler
+  // fuses into its sum. Rates is the sink that keeps them (the unit tests); the loop's
+  // sink adds them to its sums (pairloop::LaneSums).
   template <typename T> struct Rates {
     T i[NACC];    // atom i's share, by accumulator
     T j[NACC];    // atom j's, times wj
     T heat;       // viscous heating of the sides weighted in: (1 + wj)/2 m_i m_j Pi v.g
+    static constexpr bool SHARED_FORCE = true;
     ASPH_PAIR_FN void add_i(int k, T x) { i[k] = x; }
+    ASPH_PAIR_FN void add_i_mi(int k, T mi, T x) { i[k] = mi * x; }
     ASPH_PAIR_FN void add_j(int k, T x) { j[k] = x; }
     ASPH_PAIR_FN void sub_j(int k, T x) { j[k] = -x; }
     ASPH_PAIR_FN void add_heat(T x) { heat = x; }
@@ -242,7 +249,11 @@ namespace paireval {
     const T mi = i.m(), mj = j.m(), mm = mj * mi, wmm = wj * mm;
     // i: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
     const T f0 = mm * t.Ag[0], f1 = mm * t.Ag[1], f2 = mm * t.Ag[2];
-    add.add_i(AF, f0), add.add_i(AF + 1, f1), add.add_i(AF + 2, f2);
+    if (Sink::SHARED_FORCE)
+      add.add_i(AF, f0), add.add_i(AF + 1, f1), add.add_i(AF + 2, f2);
+    else
+      add.add_i_mi(AF, mi, mj * t.Ag[0]), add.add_i_mi(AF + 1, mi, mj * t.Ag[1]),
+          add.add_i_mi(AF + 2, mi, mj * t.Ag[2]);
     add.add_i(ADRHO, mj * t.vg);
     add.add_i(ADU, T(-0.5) * mj * t.vAg);
     const T cLi = -j.mrho();
@@ -253,9 +264,11 @@ namespace paireval {
     // m_i du_i + m_j du_j from the Pi term: 1/2 m_i m_j Pi v.g on each side
     add.add_heat((T(0.5) + T(0.5) * wj) * mm * t.Pi * t.vg);
     // j: the same with the masses swapped, the force with the opposite sign
-    // (f_i subtracted: the same value for both sides, converted to double once in
-    // precision mixed)
-    add.sub_j(AF, wj * f0), add.sub_j(AF + 1, wj * f1), add.sub_j(AF + 2, wj * f2);
+    if (Sink::SHARED_FORCE)
+      add.sub_j(AF, wj * f0), add.sub_j(AF + 1, wj * f1), add.sub_j(AF + 2, wj * f2);
+    else
+      add.sub_j(AF, wmm * t.Ag[0]), add.sub_j(AF + 1, wmm * t.Ag[1]),
+          add.sub_j(AF + 2, wmm * t.Ag[2]);
     add.add_j(ADRHO, wj * mi * t.vg);
     add.add_j(ADU, wj * T(-0.5) * mi * t.vAg);
     const T cLj = -wj * i.mrho();
@@ -266,9 +279,10 @@ namespace paireval {
     // the virial: r (x) f_i, Voigt, half to each side
     const T v0 = y0 * t.Ag[0], v1 = y1 * t.Ag[1], v2 = y2 * t.Ag[2], v3 = y0 * t.Ag[1],
             v4 = y0 * t.Ag[2], v5 = y1 * t.Ag[2];
-    const T hi = T(0.5) * mm, hj = T(0.5) * wmm;
-    add.add_i(AV, hi * v0), add.add_i(AV + 1, hi * v1), add.add_i(AV + 2, hi * v2);
-    add.add_i(AV + 3, hi * v3), add.add_i(AV + 4, hi * v4), add.add_i(AV + 5, hi * v5);
+    const T hi = T(0.5) * mj, hj = T(0.5) * wmm;
+    add.add_i_mi(AV, mi, hi * v0), add.add_i_mi(AV + 1, mi, hi * v1);
+    add.add_i_mi(AV + 2, mi, hi * v2), add.add_i_mi(AV + 3, mi, hi * v3);
+    add.add_i_mi(AV + 4, mi, hi * v4), add.add_i_mi(AV + 5, mi, hi * v5);
     add.add_j(AV, hj * v0), add.add_j(AV + 1, hj * v1), add.add_j(AV + 2, hj * v2);
     add.add_j(AV + 3, hj * v3), add.add_j(AV + 4, hj * v4), add.add_j(AV + 5, hj * v5);
   }

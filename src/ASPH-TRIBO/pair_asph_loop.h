@@ -195,6 +195,15 @@ namespace pairloop {
         jd[k * P] -= x;
     }
     inline __attribute__((always_inline)) void add_heat(T x) { heat += x; }
+    // m_i x: in double, the force and virial sums are multiplied by m_i in reduce_i
+    static constexpr bool SHARED_FORCE = sizeof(T) < sizeof(double);
+    inline __attribute__((always_inline)) void add_i_mi(int k, T mi, T x)
+    {
+      if (!SHARED_FORCE && (k < ADRHO || k >= AV))
+        add_i(k, x);
+      else
+        add_i(k, mi * x);
+    }
   };
 
   // One pass: the i atom a (R = 2: atoms a, a + 1) against the P lanes of a j cluster.
@@ -376,16 +385,19 @@ namespace pairloop {
     }
   }
 
-  // the i side of cluster A, summed over the lanes, into its accumulators ai
-  template <int R, int NA, class IA>
-  inline __attribute__((always_inline)) void reduce_i(double *ai, int na, const IA &ia)
+  // the i side of cluster A, summed over the lanes, into its accumulators ai; without
+  // SHARED_FORCE, the force and the virial times m_i (LaneSums::add_i_mi)
+  template <bool SHARED_FORCE, int R, int NA, class IA>
+  inline __attribute__((always_inline)) void reduce_i(double *ai, const double *pa, int na,
+                                                      const IA &ia)
   {
     for (int a = 0; a < na; ++a) {
+      const double mi = pa[paireval::M * LANES + a];
       const int p = a / R, h = a % R;
       for (int k = 0; k < NA; ++k) {
         double sum = 0.0;
         for (int l = 0; l < LANES; ++l) sum += ia[p][k][h * LANES + l];
-        ai[k * LANES + a] += sum;
+        ai[k * LANES + a] += (!SHARED_FORCE && (k < ADRHO || k >= AV) ? mi : 1.0) * sum;
       }
     }
   }
@@ -531,7 +543,7 @@ namespace pairloop {
         if constexpr (MIX)
           if ((q - qb) % QFLUSH == QFLUSH - 1 || q == qe - 1) flush_i<R, T>(qrun, ia, iaq);
       }
-      reduce_i<R, NA>(acc + (std::size_t) A * NACC * LANES, na, ia);
+      reduce_i<MIX, R, NA>(acc + (std::size_t) A * NACC * LANES, pa, na, ia);
     }
     double sum[3] = {0.0, 0.0, 0.0};
     for (int k = 0; k < 3; ++k)

@@ -75,6 +75,11 @@ void expect_near_scaled(double got, double want, double scale, double tol, const
       << what << " of pair " << pair << ": " << got << " vs " << want << " (scale " << scale << ")";
 }
 
+// the sink of the double loop: each side's force its own product (no SHARED_FORCE)
+template <typename T> struct OwnRates : pe::Rates<T> {
+  static constexpr bool SHARED_FORCE = false;
+};
+
 template <typename T, pe::Visc VISC> void compare_pairs(double tol)
 {
   constexpr bool PAPER = VISC == pe::Visc::paper;
@@ -154,6 +159,16 @@ template <typename T, pe::Visc VISC> void compare_pairs(double tol)
     for (int d = 0; d < 3; ++d) {
       expect_near_scaled(pr.i[pe::AF + d], fi[d], mm * sAg, tol, "f_i", n);
       EXPECT_EQ(pr.j[pe::AF + d], -pr.i[pe::AF + d]) << "f_j = -f_i, pair " << n;
+    }
+    OwnRates<T> po;
+    pe::pair_rates(t, y[0], y[1], y[2], side<T>(i, kp.norm), side<T>(j, kp.norm), T(1.0), po);
+    for (int d = 0; d < 3; ++d) {
+      expect_near_scaled(po.i[pe::AF + d], fi[d], mm * sAg, tol, "f_i, own product", n);
+      expect_near_scaled(-po.j[pe::AF + d], fi[d], mm * sAg, tol, "-f_j, own product", n);
+    }
+    for (int q = pe::AF + 3; q < pe::NACC; ++q) {    // the other rates are the same
+      EXPECT_EQ(po.i[q], pr.i[q]) << "i's rate " << q << ", pair " << n;
+      EXPECT_EQ(po.j[q], pr.j[q]) << "j's rate " << q << ", pair " << n;
     }
     // v_ij's scale is |v_i| + |v_j|: the evaluator takes v_i and v_j rounded to T, and
     // their difference loses what the rounding left where they nearly cancel
