@@ -195,11 +195,12 @@ namespace pairloop {
         jd[k * P] -= x;
     }
     inline __attribute__((always_inline)) void add_heat(T x) { heat += x; }
-    // m_i x: in double, the force and virial sums are multiplied by m_i in reduce_i
+    // m_i x: the virial sums, and in double the force sums, are multiplied by m_i in
+    // reduce_i
     static constexpr bool SHARED_FORCE = sizeof(T) < sizeof(double);
     inline __attribute__((always_inline)) void add_i_mi(int k, T mi, T x)
     {
-      if (!SHARED_FORCE && (k < ADRHO || k >= AV))
+      if (k >= AV || (!SHARED_FORCE && k < ADRHO))
         add_i(k, x);
       else
         add_i(k, mi * x);
@@ -385,8 +386,8 @@ namespace pairloop {
     }
   }
 
-  // the i side of cluster A, summed over the lanes, into its accumulators ai; without
-  // SHARED_FORCE, the force and the virial times m_i (LaneSums::add_i_mi)
+  // the i side of cluster A, summed over the lanes, into its accumulators ai: the virial,
+  // and without SHARED_FORCE the force, times m_i (LaneSums::add_i_mi)
   template <bool SHARED_FORCE, int R, int NA, class IA>
   inline __attribute__((always_inline)) void reduce_i(double *ai, const double *pa, int na,
                                                       const IA &ia)
@@ -397,7 +398,7 @@ namespace pairloop {
       for (int k = 0; k < NA; ++k) {
         double sum = 0.0;
         for (int l = 0; l < LANES; ++l) sum += ia[p][k][h * LANES + l];
-        ai[k * LANES + a] += (!SHARED_FORCE && (k < ADRHO || k >= AV) ? mi : 1.0) * sum;
+        ai[k * LANES + a] += (k >= AV || (!SHARED_FORCE && k < ADRHO) ? mi : 1.0) * sum;
       }
     }
   }
