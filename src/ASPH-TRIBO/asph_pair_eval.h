@@ -246,11 +246,13 @@ namespace paireval {
   ASPH_PAIR_FN void pair_rates(const Terms<T> &t, T y0, T y1, T y2, const SideI &i,
                                const SideJ &j, T wj, Sink &add)
   {
-    const T mi = i.m(), mj = j.m(), mm = mj * mi, wmm = wj * mm;
+    // (each value is made where it is first used: GCC keeps the source's order on x86,
+    // and a product made early stays in a register, or on the stack, until it is used)
+    const T mi = i.m(), mj = j.m();
     // i: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
-    const T f0 = mm * t.Ag[0], f1 = mm * t.Ag[1], f2 = mm * t.Ag[2];
     if (Sink::SHARED_FORCE)
-      add.add_i(AF, f0), add.add_i(AF + 1, f1), add.add_i(AF + 2, f2);
+      add.add_i(AF, mj * mi * t.Ag[0]), add.add_i(AF + 1, mj * mi * t.Ag[1]),
+          add.add_i(AF + 2, mj * mi * t.Ag[2]);
     else
       add.add_i_mi(AF, mi, mj * t.Ag[0]), add.add_i_mi(AF + 1, mi, mj * t.Ag[1]),
           add.add_i_mi(AF + 2, mi, mj * t.Ag[2]);
@@ -262,10 +264,13 @@ namespace paireval {
     add.add_i(AL + 3, ci1 * t.g[0]), add.add_i(AL + 4, ci1 * t.g[1]), add.add_i(AL + 5, ci1 * t.g[2]);
     add.add_i(AL + 6, ci2 * t.g[0]), add.add_i(AL + 7, ci2 * t.g[1]), add.add_i(AL + 8, ci2 * t.g[2]);
     // m_i du_i + m_j du_j from the Pi term: 1/2 m_i m_j Pi v.g on each side
+    const T mm = mj * mi;
     add.add_heat((T(0.5) + T(0.5) * wj) * mm * t.Pi * t.vg);
     // j: the same with the masses swapped, the force with the opposite sign
-    if (Sink::SHARED_FORCE)
-      add.sub_j(AF, wj * f0), add.sub_j(AF + 1, wj * f1), add.sub_j(AF + 2, wj * f2);
+    const T wmm = wj * mm;
+    if (Sink::SHARED_FORCE)    // (i's value again: f_j = -f_i exactly)
+      add.sub_j(AF, wj * (mm * t.Ag[0])), add.sub_j(AF + 1, wj * (mm * t.Ag[1])),
+          add.sub_j(AF + 2, wj * (mm * t.Ag[2]));
     else
       add.sub_j(AF, wmm * t.Ag[0]), add.sub_j(AF + 1, wmm * t.Ag[1]),
           add.sub_j(AF + 2, wmm * t.Ag[2]);
