@@ -42,6 +42,13 @@ target_compile_options(asphtribo_objs PRIVATE -Wall -Wextra -Wno-unused-paramete
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO/pair_asph_cluster.cpp
                             ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO/pair_asph_dispatch.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+# the loop's instances, GCC: scheduled before register allocation, minding register
+# pressure (x86 GCC schedules only after it by default), which spills less in the
+# 16-register AVX2 loops (doc/performance.md, section 5)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/ASPH-TRIBO/pair_asph_dispatch.cpp APPEND
+               PROPERTY COMPILE_OPTIONS -fschedule-insns -fsched-pressure)
+endif()
 # OpenMP threads in pair_style asph (doc/pair_asph.md, Threads: LAMMPS' count or keyword threads)
 find_package(OpenMP)
 if(OpenMP_CXX_FOUND)

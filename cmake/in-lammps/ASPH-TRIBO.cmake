@@ -62,6 +62,12 @@ endif()
 # operations may be speculated (LAMMPS enables no FP traps; results are unchanged)
 set_property(SOURCE ${_asph_sources}/pair_asph_cluster.cpp ${_asph_sources}/pair_asph_dispatch.cpp
              APPEND PROPERTY COMPILE_OPTIONS -fno-trapping-math)
+# the loop's instances, GCC: scheduled before register allocation, minding register
+# pressure (fewer spills in the AVX2 loops), as in the plugin build
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_property(SOURCE ${_asph_sources}/pair_asph_dispatch.cpp APPEND
+               PROPERTY COMPILE_OPTIONS -fschedule-insns -fsched-pressure)
+endif()
 
 # material files (pair_style asph file NAME): after LAMMPS' own search (the name as
 # given, $LAMMPS_POTENTIALS), $ASPHTRIBO_POTENTIALS, then LAMMPS' installed

@@ -31,6 +31,10 @@ add_executable(test_asph_math test_kernel.cpp test_tensor.cpp test_vexp.cpp
                test_pair_eval.cpp test_atom_math.cpp test_cluster_loop.cpp ${_loop_src})
 set_source_files_properties(${_loop_src} TARGET_DIRECTORY test_asph_math
                             PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_property(SOURCE ${ASPHTRIBO_MATH_INCLUDE}/pair_asph_dispatch.cpp TARGET_DIRECTORY
+               test_asph_math APPEND PROPERTY COMPILE_OPTIONS -fschedule-insns -fsched-pressure)
+endif()
 target_include_directories(test_asph_math PRIVATE ${ASPHTRIBO_MATH_INCLUDE})
 target_link_libraries(test_asph_math PRIVATE Eigen3::Eigen GTest::gtest_main)
 target_compile_features(test_asph_math PRIVATE cxx_std_17)
