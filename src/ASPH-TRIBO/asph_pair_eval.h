@@ -246,8 +246,8 @@ namespace paireval {
   ASPH_PAIR_FN void pair_rates(const Terms<T> &t, T y0, T y1, T y2, const SideI &i,
                                const SideJ &j, T wj, Sink &add)
   {
-    // (each value is made where it is first used: GCC keeps the source's order on x86,
-    // and a product made early stays in a register, or on the stack, until it is used)
+    // (each value is made where it is first used: one made early stays live, in a
+    // register or on the stack, until then)
     const T mi = i.m(), mj = j.m();
     // i: eq. 2, eq. 1 (sign erratum), eq. 3 (Pi sign erratum), eq. 5
     if (Sink::SHARED_FORCE)
