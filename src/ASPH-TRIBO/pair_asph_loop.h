@@ -163,6 +163,13 @@ namespace pairloop {
     bool rule;        // the ghost rule is tested per lane (newton on)
   };
 
+  // the i sums that reduce_i multiplies by m_i, so that LaneSums::add_i_mi adds x, not
+  // m_i x, to them: the virial, and without SHARED_FORCE (double) the force
+  constexpr bool mi_in_reduce(int k, bool shared_force)
+  {
+    return k >= AV || (!shared_force && k < ADRHO);
+  }
+
   // the sink of paireval::pair_rates for lane l of a pass: the i sums ib[k][l], or
   // iq[(k - ADRHO) * P] for k in [ADRHO, AV); the j sums jd[k * P], or jq[(k - ADRHO) * P];
   // the viscous heating into heat. Sums from NA on (the virial, without VIRIAL) are not kept.
@@ -195,12 +202,11 @@ namespace pairloop {
         jd[k * P] -= x;
     }
     inline __attribute__((always_inline)) void add_heat(T x) { heat += x; }
-    // m_i x: the virial sums, and in double the force sums, are multiplied by m_i in
-    // reduce_i
+    // m_i x (mi_in_reduce: m_i comes in reduce_i)
     static constexpr bool SHARED_FORCE = sizeof(T) < sizeof(double);
     inline __attribute__((always_inline)) void add_i_mi(int k, T mi, T x)
     {
-      if (k >= AV || (!SHARED_FORCE && k < ADRHO))
+      if (mi_in_reduce(k, SHARED_FORCE))
         add_i(k, x);
       else
         add_i(k, mi * x);
@@ -386,8 +392,8 @@ namespace pairloop {
     }
   }
 
-  // the i side of cluster A, summed over the lanes, into its accumulators ai: the virial,
-  // and without SHARED_FORCE the force, times m_i (LaneSums::add_i_mi)
+  // the i side of cluster A, summed over the lanes, into its accumulators ai, times m_i
+  // where mi_in_reduce
   template <bool SHARED_FORCE, int R, int NA, class IA>
   inline __attribute__((always_inline)) void reduce_i(double *ai, const double *pa, int na,
                                                       const IA &ia)
@@ -398,7 +404,7 @@ namespace pairloop {
       for (int k = 0; k < NA; ++k) {
         double sum = 0.0;
         for (int l = 0; l < LANES; ++l) sum += ia[p][k][h * LANES + l];
-        ai[k * LANES + a] += (k >= AV || (!SHARED_FORCE && k < ADRHO) ? mi : 1.0) * sum;
+        ai[k * LANES + a] += (mi_in_reduce(k, SHARED_FORCE) ? mi : 1.0) * sum;
       }
     }
   }
